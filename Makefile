@@ -1,0 +1,74 @@
+# hotloop build. `make run` opens the bundled demo, `make test` runs every test.
+# Both install what they need first (scripts/deps.sh, a no-op once done).
+
+BUILD   ?= build
+CC      ?= cc
+OPT     ?= -O2
+WERROR  ?= $(if $(CI),-Werror,)
+CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
+           -fno-math-errno -D_POSIX_C_SOURCE=200809L -Iengine -Ieditor -I. -MMD -MP
+LDLIBS  += -lEGL -lOpenGL -linih -lm
+
+ifeq ($(SAN),1)
+CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+LDFLAGS += -fsanitize=address,undefined
+endif
+
+ENGINE_SRC := $(wildcard engine/*.c)
+SCENE_SRC  := $(wildcard scenes/*.c)
+EDITOR_SRC := $(filter-out editor/main.c,$(wildcard editor/*.c))
+TEST_SRC   := $(wildcard tests/test_*.c)
+
+LIB_OBJ  := $(patsubst %.c,$(BUILD)/%.o,$(ENGINE_SRC) $(SCENE_SRC) $(EDITOR_SRC))
+LIB      := $(BUILD)/libhotloop.a
+HOTLOOP  := $(BUILD)/hotloop
+TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+DEPS_OK  := build/.deps-ok
+
+.PHONY: all run test test-unit test-san golden bench deps validate clean
+all: $(DEPS_OK) $(HOTLOOP)
+
+deps $(DEPS_OK): scripts/deps.sh
+	@scripts/deps.sh
+	@mkdir -p build && touch $(DEPS_OK)
+
+$(BUILD)/%.o: %.c | $(DEPS_OK)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	$(AR) rcs $@ $^
+
+$(HOTLOOP): $(BUILD)/editor/main.o $(LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
+
+# Until the editor window exists, `make run` renders a contact sheet of the demo.
+run: all
+	$(HOTLOOP) sheet --out $(BUILD)/contact-sheet.png
+
+# Unit, render, shader and command-line tests, then the same under ASan + UBSan.
+test: test-unit test-san
+
+test-unit: all $(TESTS)
+	@tests/run.sh $(BUILD)
+
+test-san: $(DEPS_OK)
+	@$(MAKE) --no-print-directory BUILD=build/san SAN=1 OPT=-O1 all $(patsubst $(BUILD)/%,build/san/%,$(TESTS))
+	@ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	    tests/run.sh build/san
+
+# Regenerate the golden images on purpose (look at them before committing).
+golden: all
+	$(HOTLOOP) golden --out tests/golden
+
+bench: all
+	@bench/run.sh $(BUILD)
+
+clean:
+	rm -rf build
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

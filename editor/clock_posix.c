@@ -1,0 +1,10 @@
+/* clock_posix: the engine's clock_ms on CLOCK_MONOTONIC. */
+#include <time.h>
+#include "clock.h"
+
+double clock_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}

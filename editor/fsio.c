@@ -1,0 +1,82 @@
+/* fsio: POSIX file access for the editor host. */
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "fsio.h"
+
+char *fsio_read(void *user, const char *path, size_t *len)
+{
+    (void)user;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    struct stat st;
+    if (fstat(fileno(f), &st) || !S_ISREG(st.st_mode) || st.st_size > 64 * 1024 * 1024) {
+        fclose(f);
+        return NULL;
+    }
+    size_t n = (size_t)st.st_size;
+    char *buf = malloc(n + 1);
+    if (buf && fread(buf, 1, n, f) != n) {
+        free(buf);
+        buf = NULL;
+    }
+    fclose(f);
+    if (!buf)
+        return NULL;
+    buf[n] = 0;
+    if (len)
+        *len = n;
+    return buf;
+}
+
+const char *fsio_default_project(void)
+{
+    static char dir[PATH_MAX];
+    char exe[PATH_MAX], cwd[PATH_MAX], probe[PATH_MAX + 16];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0)
+        return ".";
+    exe[n] = 0;
+    /* walk up from the binary (build/hotloop, build/san/hotloop) to the project */
+    for (int up = 0; up < 4; up++) {
+        char *slash = strrchr(exe, '/');
+        if (!slash || slash == exe)
+            return ".";
+        *slash = 0;
+        snprintf(probe, sizeof probe, "%s/project.ini", exe);
+        if (!access(probe, F_OK))
+            break;
+    }
+    if (getcwd(cwd, sizeof cwd)) {
+        size_t c = strlen(cwd);
+        if (!strcmp(cwd, exe))
+            return ".";
+        if (!strncmp(cwd, exe, c) && exe[c] == '/') {
+            snprintf(dir, sizeof dir, "%s", exe + c + 1);
+            return dir;
+        }
+    }
+    snprintf(dir, sizeof dir, "%s", exe);
+    return dir;
+}
+
+int fsio_mkdir_p(const char *dir)
+{
+    char tmp[PATH_MAX];
+    snprintf(tmp, sizeof tmp, "%s", dir);
+    for (char *p = tmp + 1; *p; p++)
+        if (*p == '/') {
+            *p = 0;
+            if (mkdir(tmp, 0755) && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    if (mkdir(tmp, 0755) && errno != EEXIST)
+        return -1;
+    return 0;
+}

@@ -1,0 +1,313 @@
+/* main: the `hotloop` command. Subcommands render frames headless (EGL), print
+ * the project's timeline, make a contact sheet, and expand shaders for validation. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "demo.h"
+#include "diag.h"
+#include "fsio.h"
+#include "image.h"
+#include "offscreen.h"
+#include "shader.h"
+
+#define HL_VERSION "0.1.0"
+
+enum { EXIT_OK = 0, EXIT_RUNTIME = 1, EXIT_USAGE = 2 };
+
+static const char usage[] =
+    "usage: hotloop COMMAND [options]\n"
+    "\n"
+    "commands:\n"
+    "  render [--project DIR] --time T [--size WxH] [--samples N] --out FILE.png\n"
+    "  render [--project DIR] --from A --to B --fps N [--size WxH] [--samples N] --out DIR/\n"
+    "                       one frame, or a sequence DIR/frame_00000.png ... (progress on stderr)\n"
+    "  info [--project DIR]  one line per scene: scene NAME START END, then length L\n"
+    "  sheet [--project DIR] [--every S] [--cols N] [--size WxH] --out FILE.png\n"
+    "                       a contact sheet: one frame every S seconds (default 8) in one PNG\n"
+    "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n"
+    "\n"
+    "  --project defaults to the bundled demo. --size defaults to 640x360, --samples to 4.\n"
+    "  --help, --version\n"
+    "\n"
+    "exit status: 0 success, 1 an error in the project (named with file and line), 2 bad command line\n";
+
+typedef struct opts {
+    const char *project, *out;
+    double time, from, to, fps, every;
+    int has_time, has_range, has_fps;
+    int w, h, samples, cols;
+} opts;
+
+static int bad_usage(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "hotloop: error: ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\n(try 'hotloop --help')\n");
+    return EXIT_USAGE;
+}
+
+static int parse_num(const char *s, double *out)
+{
+    char *end;
+    if (!s || !*s)
+        return -1;
+    double v = strtod(s, &end);
+    if (*end || v != v || v > 1e7 || v < -1e7)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_opts(int argc, char **argv, opts *o)
+{
+    o->project = NULL;
+    o->w = 640;
+    o->h = 360;
+    o->samples = 4;
+    o->every = 8.0;
+    o->cols = 6;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        double num = 0;
+        if (!strcmp(a, "--project") || !strcmp(a, "--out")) {
+            if (!v)
+                return bad_usage("%s needs a value", a);
+            *(a[2] == 'p' ? &o->project : &o->out) = v;
+            i++;
+        } else if (!strcmp(a, "--size")) {
+            if (!v || sscanf(v, "%dx%d", &o->w, &o->h) != 2 || o->w < 1 || o->h < 1 || o->w > 8192 || o->h > 8192)
+                return bad_usage("--size wants WxH (e.g. 640x360), got '%s'", v ? v : "");
+            i++;
+        } else if (!strcmp(a, "--time") || !strcmp(a, "--from") || !strcmp(a, "--to") || !strcmp(a, "--fps") ||
+                   !strcmp(a, "--every") || !strcmp(a, "--samples") || !strcmp(a, "--cols")) {
+            if (parse_num(v, &num))
+                return bad_usage("%s needs a number", a);
+            i++;
+            if (!strcmp(a, "--time")) {
+                o->time = num;
+                o->has_time = 1;
+            } else if (!strcmp(a, "--from")) {
+                o->from = num;
+                o->has_range |= 1;
+            } else if (!strcmp(a, "--to")) {
+                o->to = num;
+                o->has_range |= 2;
+            } else if (!strcmp(a, "--fps")) {
+                if (num <= 0 || num > 1000)
+                    return bad_usage("--fps must be in (0, 1000], got %s", v);
+                o->fps = num;
+                o->has_fps = 1;
+            } else if (!strcmp(a, "--every")) {
+                if (num <= 0)
+                    return bad_usage("--every must be positive, got %s", v);
+                o->every = num;
+            } else if (!strcmp(a, "--samples")) {
+                if (num < 0 || num > 16)
+                    return bad_usage("--samples must be 0..16, got %s", v);
+                o->samples = (int)num;
+            } else {
+                if (num < 1 || num > 64)
+                    return bad_usage("--cols must be 1..64, got %s", v);
+                o->cols = (int)num;
+            }
+        } else {
+            return bad_usage("unknown option '%s'", a);
+        }
+    }
+    if (!o->project)
+        o->project = fsio_default_project();
+    return EXIT_OK;
+}
+
+typedef struct session {
+    offscreen *off;
+    demo *dm;
+    uint8_t *pixels;
+    int w, h;
+} session;
+
+static void session_close(session *s)
+{
+    demo_close(s->dm);
+    offscreen_destroy(s->off);
+    free(s->pixels);
+}
+
+static int session_open(session *s, const opts *o)
+{
+    memset(s, 0, sizeof *s);
+    s->w = o->w;
+    s->h = o->h;
+    s->off = offscreen_create(o->w, o->h, o->samples);
+    if (!s->off)
+        return EXIT_RUNTIME;
+    s->pixels = malloc((size_t)o->w * (size_t)o->h * 4);
+    demo_desc d = { .root = o->project, .read = fsio_read, .width = o->w, .height = o->h };
+    s->dm = s->pixels ? demo_open(&d) : NULL;
+    if (!s->dm) {
+        fprintf(stderr, "hotloop: error: cannot open the project in '%s'\n", o->project);
+        session_close(s);
+        return EXIT_RUNTIME;
+    }
+    return EXIT_OK;
+}
+
+static const uint8_t *session_frame(session *s, double t)
+{
+    offscreen_bind(s->off);
+    demo_frame(s->dm, (float)t);
+    offscreen_read(s->off, s->pixels);
+    return s->pixels;
+}
+
+static void progress(int done, int total)
+{
+    int width = 40, fill = total ? done * width / total : width;
+    fprintf(stderr, "\r[%.*s%*s] %d/%d", fill, "########################################", width - fill, "", done, total);
+    if (done == total)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static int cmd_render(opts *o)
+{
+    if (!o->out)
+        return bad_usage("render needs --out %s", o->has_time ? "FILE.png" : "DIR/");
+    if (o->has_time == (o->has_range != 0))
+        return bad_usage("render needs either --time T or --from A --to B --fps N%s", "");
+    if (o->has_range && (o->has_range != 3 || !o->has_fps))
+        return bad_usage("a sequence needs all of --from, --to and --fps%s", "");
+    if (o->has_range && o->to < o->from)
+        return bad_usage("--to must not be before --from%s", "");
+    session s;
+    int rc = session_open(&s, o);
+    if (rc)
+        return rc;
+    if (o->has_time) {
+        rc = image_write_png(o->out, session_frame(&s, o->time), s.w, s.h) ? EXIT_RUNTIME : EXIT_OK;
+        if (!rc)
+            fprintf(stderr, "wrote %s (t = %.3f s, %dx%d)\n", o->out, o->time, s.w, s.h);
+    } else {
+        if (fsio_mkdir_p(o->out)) {
+            fprintf(stderr, "%s: error: cannot create directory\n", o->out);
+            session_close(&s);
+            return EXIT_RUNTIME;
+        }
+        int frames = (int)((o->to - o->from) * o->fps + 1e-6) + 1;
+        for (int i = 0; i < frames && !rc; i++) {
+            char path[4096];
+            snprintf(path, sizeof path, "%s/frame_%05d.png", o->out, i);
+            rc = image_write_png(path, session_frame(&s, o->from + i / o->fps), s.w, s.h) ? EXIT_RUNTIME : EXIT_OK;
+            progress(i + 1, frames);
+        }
+        if (!rc)
+            fprintf(stderr, "wrote %d frames to %s\n", frames, o->out);
+    }
+    session_close(&s);
+    return rc;
+}
+
+static int cmd_info(opts *o)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/project.ini", o->project);
+    size_t len;
+    char *text = fsio_read(NULL, path, &len);
+    if (!text) {
+        fprintf(stderr, "%s: error: cannot read file\n", path);
+        return EXIT_RUNTIME;
+    }
+    project p = { 0 };
+    int errors = project_parse(&p, path, text, len);
+    free(text);
+    if (!errors) {
+        for (int i = 0; i < p.count; i++)
+            printf("scene %s %g %g\n", p.scenes[i].name, p.scenes[i].start, p.scenes[i].start + p.scenes[i].length);
+        printf("length %g\n", p.length);
+    }
+    project_free(&p);
+    return errors ? EXIT_RUNTIME : EXIT_OK;
+}
+
+static int cmd_sheet(opts *o)
+{
+    if (!o->out)
+        return bad_usage("sheet needs --out FILE.png%s", "");
+    if (o->w == 640 && o->h == 360) { /* thumbnails by default */
+        o->w = 320;
+        o->h = 180;
+    }
+    session s;
+    int rc = session_open(&s, o);
+    if (rc)
+        return rc;
+    float len = demo_length(s.dm);
+    int n = (int)(len / o->every) + 1, cols = o->cols, rows = (n + cols - 1) / cols, gap = 4;
+    int sw = cols * (s.w + gap) + gap, sh = rows * (s.h + gap) + gap;
+    uint8_t *sheet = calloc((size_t)sw * (size_t)sh, 4);
+    if (!sheet) {
+        session_close(&s);
+        return EXIT_RUNTIME;
+    }
+    for (size_t i = 0; i < (size_t)sw * (size_t)sh; i++)
+        memcpy(sheet + i * 4, "\x18\x18\x1c\xff", 4);
+    for (int i = 0; i < n; i++) {
+        double t = i * o->every;
+        if (t >= len)
+            t = len - 0.01;
+        image_blit(sheet, sw, sh, session_frame(&s, t), s.w, s.h, gap + (i % cols) * (s.w + gap),
+                   gap + (i / cols) * (s.h + gap));
+        progress(i + 1, n);
+    }
+    rc = image_write_png(o->out, sheet, sw, sh) ? EXIT_RUNTIME : EXIT_OK;
+    if (!rc)
+        printf("contact sheet of %s (%d frames, one every %g s): %s\n", o->project, n, o->every, o->out);
+    free(sheet);
+    session_close(&s);
+    return rc;
+}
+
+static int cmd_expand(int argc, char **argv)
+{
+    if (argc != 3)
+        return bad_usage("expand takes one shader file%s", "");
+    const char *path = argv[2], *dot = strrchr(path, '.');
+    const char *stage = "FRAGMENT_SHADER";
+    if (dot && !strcmp(dot, ".vert"))
+        stage = "VERTEX_SHADER";
+    else if (dot && !strcmp(dot, ".geom"))
+        stage = "GEOMETRY_SHADER";
+    char prelude[128];
+    snprintf(prelude, sizeof prelude, "#version 330 core\n#define %s 1\n", stage);
+    shader_src src = { 0 };
+    if (shader_expand(&src, path, prelude, fsio_read, NULL))
+        return EXIT_RUNTIME;
+    fputs(src.text, stdout);
+    shader_src_free(&src);
+    return EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        fputs(usage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? EXIT_USAGE : EXIT_OK;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("hotloop %s\n", HL_VERSION);
+        return EXIT_OK;
+    }
+    if (!strcmp(argv[1], "expand"))
+        return cmd_expand(argc, argv);
+    opts o = { 0 };
+    int rc = parse_opts(argc, argv, &o);
+    if (rc)
+        return rc;
+    if (!strcmp(argv[1], "render"))
+        return cmd_render(&o);
+    if (!strcmp(argv[1], "info"))
+        return cmd_info(&o);
+    if (!strcmp(argv[1], "sheet"))
+        return cmd_sheet(&o);
+    return bad_usage("unknown command '%s'", argv[1]);
+}

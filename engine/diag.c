@@ -1,0 +1,48 @@
+/* diag: formats gcc-style messages and hands them to the host's sink. */
+#include <stdarg.h>
+#include <stdio.h>
+#include "diag.h"
+
+static void default_sink(void *user, diag_level level, const char *line)
+{
+    (void)user;
+    (void)level;
+    fprintf(stderr, "%s\n", line);
+}
+
+static diag_sink g_sink = default_sink;
+static void *g_user;
+static int g_errors;
+
+void diag_set_sink(diag_sink sink, void *user)
+{
+    g_sink = sink ? sink : default_sink;
+    g_user = user;
+}
+
+int diag_error_count(void) { return g_errors; }
+
+void diag_report(diag_level level, const char *file, int line, int col, const char *fmt, ...)
+{
+    static const char *names[DIAG_LEVEL_COUNT] = { "error", "error", "warning", "note" };
+    char buf[1024];
+    int n;
+    if (line > 0 && col > 0)
+        n = snprintf(buf, sizeof buf, "%s:%d:%d: ", file ? file : "hotloop", line, col);
+    else if (line > 0)
+        n = snprintf(buf, sizeof buf, "%s:%d: ", file ? file : "hotloop", line);
+    else
+        n = snprintf(buf, sizeof buf, "%s: ", file ? file : "hotloop");
+    if (n < 0 || n >= (int)sizeof buf)
+        n = 0;
+    int m = snprintf(buf + n, sizeof buf - (size_t)n, "%s: ", names[level < DIAG_LEVEL_COUNT ? level : 0]);
+    if (m > 0 && n + m < (int)sizeof buf)
+        n += m;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf + n, sizeof buf - (size_t)n, fmt, ap);
+    va_end(ap);
+    if (level == DIAG_ERROR || level == DIAG_NONE)
+        g_errors++;
+    g_sink(g_user, level, buf);
+}

@@ -1,0 +1,26 @@
+/* diag: the one place user-facing errors go. Every message names a file and
+ * line (gcc style, "path:line:col: error: message") so editors can jump to it. */
+#ifndef HL_DIAG_H
+#define HL_DIAG_H
+
+#if defined(__GNUC__)
+#define HL_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define HL_PRINTF(f, a)
+#endif
+
+typedef enum diag_level { DIAG_NONE, DIAG_ERROR, DIAG_WARNING, DIAG_NOTE, DIAG_LEVEL_COUNT } diag_level;
+
+/* Where messages go: the host installs a sink (stderr, the editor's panel, a test
+ * buffer). The line passed to the sink is complete, without a trailing newline. */
+typedef void (*diag_sink)(void *user, diag_level level, const char *line);
+void diag_set_sink(diag_sink sink, void *user);
+
+/* line <= 0 or col <= 0 are left out of the prefix; file NULL prints "hotloop". */
+void diag_report(diag_level level, const char *file, int line, int col, const char *fmt, ...) HL_PRINTF(5, 6);
+#define diag_error(file, line, ...) diag_report(DIAG_ERROR, file, line, 0, __VA_ARGS__)
+
+/* errors reported since start (tests and exit codes read it) */
+int diag_error_count(void);
+
+#endif

@@ -1,0 +1,252 @@
+/* hlmath: the scalar routines and 4x4 matrices shared by every build.
+ * No libm: the release has none, and using the same code everywhere keeps
+ * physics and animation bit-identical between Linux and Win32 (SSE floats). */
+#include "hlmath.h"
+
+float m_sqrt(float x)
+{
+    /* one sqrtss instruction with -fno-math-errno; IEEE exact everywhere */
+    return x > 0.0f ? __builtin_sqrtf(x) : 0.0f;
+}
+
+float m_floor(float x)
+{
+    if (!(x > -8388608.0f && x < 8388608.0f))
+        return x; /* already integral (or NaN) */
+    float t = (float)(int)x;
+    return t > x ? t - 1.0f : t;
+}
+
+float m_fract(float x) { return x - m_floor(x); }
+
+float m_fmod(float x, float y)
+{
+    if (y == 0.0f)
+        return 0.0f;
+    return x - y * (float)(int)(x / y);
+}
+
+/* sin on [-pi/2, pi/2] by an odd minimax polynomial (error < 2e-7) */
+static float sin_poly(float x)
+{
+    float x2 = x * x;
+    return x * (1.0f + x2 * (-1.6666667e-1f + x2 * (8.3333310e-3f +
+               x2 * (-1.9840874e-4f + x2 * (2.7525562e-6f - x2 * 2.3889859e-8f)))));
+}
+
+float m_sin(float x)
+{
+    /* reduce to [-pi, pi], then fold into [-pi/2, pi/2] */
+    float k = m_floor(x * (1.0f / M_TAU_F) + 0.5f);
+    float r = (x - k * 6.28125f) - k * 1.9353071795864769e-3f; /* Cody-Waite split of 2pi */
+    if (r > 0.5f * M_PI_F)
+        r = M_PI_F - r;
+    else if (r < -0.5f * M_PI_F)
+        r = -M_PI_F - r;
+    return sin_poly(r);
+}
+
+float m_cos(float x) { return m_sin(x + 0.5f * M_PI_F); }
+
+float m_tan(float x)
+{
+    float c = m_cos(x);
+    return c != 0.0f ? m_sin(x) / c : 1e30f;
+}
+
+float m_atan2(float y, float x)
+{
+    float ax = m_abs(x), ay = m_abs(y);
+    if (ax == 0.0f && ay == 0.0f)
+        return 0.0f;
+    float a = ax > ay ? ay / ax : ax / ay; /* in [0, 1] */
+    float s = a * a;
+    /* minimax atan on [0,1], error < 2e-5 rad */
+    float r = a * (0.99986600f + s * (-0.33029950f + s * (0.18014100f + s * (-0.08513300f + s * 0.02083510f))));
+    if (ay > ax)
+        r = 0.5f * M_PI_F - r;
+    if (x < 0.0f)
+        r = M_PI_F - r;
+    return y < 0.0f ? -r : r;
+}
+
+float m_exp(float x)
+{
+    if (x > 88.0f)
+        return 1e38f;
+    if (x < -87.0f)
+        return 0.0f;
+    /* e^x = 2^k * e^r, |r| <= ln2/2 */
+    float k = m_floor(x * 1.44269504f + 0.5f);
+    float r = x - k * 0.693145752f - k * 1.42860677e-6f;
+    float p = 1.0f + r * (1.0f + r * (0.5f + r * (1.6666667e-1f + r * (4.1666668e-2f +
+              r * (8.3333338e-3f + r * 1.3888889e-3f)))));
+    union { float f; int i; } u = { .i = ((int)k + 127) << 23 };
+    return p * u.f;
+}
+
+float m_log(float x)
+{
+    if (!(x > 0.0f))
+        return -1e30f;
+    union { float f; int i; } u = { .f = x };
+    int e = ((u.i >> 23) & 255) - 127;
+    u.i = (u.i & 0x007fffff) | 0x3f800000; /* mantissa in [1, 2) */
+    float m = u.f;
+    if (m > 1.41421356f) {
+        m *= 0.5f;
+        e++;
+    }
+    /* log(m) = 2 atanh(z), z = (m-1)/(m+1), |z| < 0.172 */
+    float z = (m - 1.0f) / (m + 1.0f), z2 = z * z;
+    float l = 2.0f * z * (1.0f + z2 * (0.33333334f + z2 * (0.2f + z2 * (0.14285715f + z2 * 0.11111111f))));
+    return l + (float)e * 0.693147181f;
+}
+
+float m_pow(float x, float y)
+{
+    if (y == 0.0f)
+        return 1.0f;
+    if (x <= 0.0f)
+        return 0.0f;
+    return m_exp(y * m_log(x));
+}
+
+mat4 m4_identity(void)
+{
+    mat4 r = { { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 } };
+    return r;
+}
+
+mat4 m4_mul(mat4 a, mat4 b)
+{
+    mat4 r;
+    for (int c = 0; c < 4; c++)
+        for (int i = 0; i < 4; i++) {
+            float s = 0.0f;
+            for (int k = 0; k < 4; k++)
+                s += a.m[k * 4 + i] * b.m[c * 4 + k];
+            r.m[c * 4 + i] = s;
+        }
+    return r;
+}
+
+mat4 m4_translate(vec3 t)
+{
+    mat4 r = m4_identity();
+    r.m[12] = t.x;
+    r.m[13] = t.y;
+    r.m[14] = t.z;
+    return r;
+}
+
+mat4 m4_scale(vec3 s)
+{
+    mat4 r = m4_identity();
+    r.m[0] = s.x;
+    r.m[5] = s.y;
+    r.m[10] = s.z;
+    return r;
+}
+
+mat4 m4_rotate(vec3 axis, float angle)
+{
+    vec3 a = v3_norm(axis);
+    float c = m_cos(angle), s = m_sin(angle), t = 1.0f - c;
+    mat4 r = m4_identity();
+    r.m[0] = t * a.x * a.x + c;
+    r.m[1] = t * a.x * a.y + s * a.z;
+    r.m[2] = t * a.x * a.z - s * a.y;
+    r.m[4] = t * a.x * a.y - s * a.z;
+    r.m[5] = t * a.y * a.y + c;
+    r.m[6] = t * a.y * a.z + s * a.x;
+    r.m[8] = t * a.x * a.z + s * a.y;
+    r.m[9] = t * a.y * a.z - s * a.x;
+    r.m[10] = t * a.z * a.z + c;
+    return r;
+}
+
+mat4 m4_perspective(float fovy, float aspect, float znear, float zfar)
+{
+    float f = 1.0f / m_tan(0.5f * fovy);
+    mat4 r = { { 0 } };
+    r.m[0] = f / aspect;
+    r.m[5] = f;
+    r.m[10] = (zfar + znear) / (znear - zfar);
+    r.m[11] = -1.0f;
+    r.m[14] = 2.0f * zfar * znear / (znear - zfar);
+    return r;
+}
+
+mat4 m4_lookat(vec3 eye, vec3 target, vec3 up)
+{
+    vec3 f = v3_norm(v3_sub(target, eye));
+    vec3 s = v3_norm(v3_cross(f, up));
+    vec3 u = v3_cross(s, f);
+    mat4 r = m4_identity();
+    r.m[0] = s.x; r.m[4] = s.y; r.m[8] = s.z;
+    r.m[1] = u.x; r.m[5] = u.y; r.m[9] = u.z;
+    r.m[2] = -f.x; r.m[6] = -f.y; r.m[10] = -f.z;
+    r.m[12] = -v3_dot(s, eye);
+    r.m[13] = -v3_dot(u, eye);
+    r.m[14] = v3_dot(f, eye);
+    return r;
+}
+
+mat4 m4_frame(vec3 o, vec3 x, vec3 y, vec3 z)
+{
+    mat4 r = { { x.x, x.y, x.z, 0, y.x, y.y, y.z, 0, z.x, z.y, z.z, 0, o.x, o.y, o.z, 1 } };
+    return r;
+}
+
+mat4 m4_transpose(mat4 a)
+{
+    mat4 r;
+    for (int c = 0; c < 4; c++)
+        for (int i = 0; i < 4; i++)
+            r.m[c * 4 + i] = a.m[i * 4 + c];
+    return r;
+}
+
+mat4 m4_inverse(mat4 a)
+{
+    /* cofactor expansion (as in MESA's gluInvertMatrix) */
+    const float *m = a.m;
+    mat4 r;
+    float *o = r.m;
+    o[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] + m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
+    o[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] - m[8] * m[7] * m[14] - m[12] * m[6] * m[11] + m[12] * m[7] * m[10];
+    o[8] = m[4] * m[9] * m[15] - m[4] * m[11] * m[13] - m[8] * m[5] * m[15] + m[8] * m[7] * m[13] + m[12] * m[5] * m[11] - m[12] * m[7] * m[9];
+    o[12] = -m[4] * m[9] * m[14] + m[4] * m[10] * m[13] + m[8] * m[5] * m[14] - m[8] * m[6] * m[13] - m[12] * m[5] * m[10] + m[12] * m[6] * m[9];
+    o[1] = -m[1] * m[10] * m[15] + m[1] * m[11] * m[14] + m[9] * m[2] * m[15] - m[9] * m[3] * m[14] - m[13] * m[2] * m[11] + m[13] * m[3] * m[10];
+    o[5] = m[0] * m[10] * m[15] - m[0] * m[11] * m[14] - m[8] * m[2] * m[15] + m[8] * m[3] * m[14] + m[12] * m[2] * m[11] - m[12] * m[3] * m[10];
+    o[9] = -m[0] * m[9] * m[15] + m[0] * m[11] * m[13] + m[8] * m[1] * m[15] - m[8] * m[3] * m[13] - m[12] * m[1] * m[11] + m[12] * m[3] * m[9];
+    o[13] = m[0] * m[9] * m[14] - m[0] * m[10] * m[13] - m[8] * m[1] * m[14] + m[8] * m[2] * m[13] + m[12] * m[1] * m[10] - m[12] * m[2] * m[9];
+    o[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] + m[5] * m[3] * m[14] + m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
+    o[6] = -m[0] * m[6] * m[15] + m[0] * m[7] * m[14] + m[4] * m[2] * m[15] - m[4] * m[3] * m[14] - m[12] * m[2] * m[7] + m[12] * m[3] * m[6];
+    o[10] = m[0] * m[5] * m[15] - m[0] * m[7] * m[13] - m[4] * m[1] * m[15] + m[4] * m[3] * m[13] + m[12] * m[1] * m[7] - m[12] * m[3] * m[5];
+    o[14] = -m[0] * m[5] * m[14] + m[0] * m[6] * m[13] + m[4] * m[1] * m[14] - m[4] * m[2] * m[13] - m[12] * m[1] * m[6] + m[12] * m[2] * m[5];
+    o[3] = -m[1] * m[6] * m[11] + m[1] * m[7] * m[10] + m[5] * m[2] * m[11] - m[5] * m[3] * m[10] - m[9] * m[2] * m[7] + m[9] * m[3] * m[6];
+    o[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] + m[4] * m[3] * m[10] + m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
+    o[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] - m[4] * m[3] * m[9] - m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
+    o[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] + m[4] * m[2] * m[9] + m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
+    float det = m[0] * o[0] + m[1] * o[4] + m[2] * o[8] + m[3] * o[12];
+    float inv = det != 0.0f ? 1.0f / det : 0.0f;
+    for (int i = 0; i < 16; i++)
+        o[i] *= inv;
+    return r;
+}
+
+vec3 m4_point(mat4 a, vec3 p)
+{
+    return v3(a.m[0] * p.x + a.m[4] * p.y + a.m[8] * p.z + a.m[12],
+              a.m[1] * p.x + a.m[5] * p.y + a.m[9] * p.z + a.m[13],
+              a.m[2] * p.x + a.m[6] * p.y + a.m[10] * p.z + a.m[14]);
+}
+
+vec3 m4_dir(mat4 a, vec3 d)
+{
+    return v3(a.m[0] * d.x + a.m[4] * d.y + a.m[8] * d.z,
+              a.m[1] * d.x + a.m[5] * d.y + a.m[9] * d.z,
+              a.m[2] * d.x + a.m[6] * d.y + a.m[10] * d.z);
+}

@@ -1,0 +1,72 @@
+/* hlmath: vectors, matrices and the scalar routines every build shares.
+ * The scalar functions are our own (no libm) so the editor, the Linux player and
+ * the Win32 release compute bit-identical results with SSE floats. */
+#ifndef HL_MATH_H
+#define HL_MATH_H
+
+#define M_PI_F 3.14159265358979323846f
+#define M_TAU_F 6.28318530717958647692f
+
+typedef struct vec2 { float x, y; } vec2;
+typedef struct vec3 { float x, y, z; } vec3;
+typedef struct vec4 { float x, y, z, w; } vec4;
+/* column-major, m[col*4 + row], as GL expects */
+typedef struct mat4 { float m[16]; } mat4;
+
+/* scalar routines (hlmath.c): accurate to a few ulp, deterministic */
+float m_sqrt(float x);
+float m_sin(float x);
+float m_cos(float x);
+float m_tan(float x);
+float m_atan2(float y, float x);
+float m_exp(float x);
+float m_log(float x);
+float m_pow(float x, float y);
+float m_floor(float x);
+float m_fract(float x);
+float m_fmod(float x, float y);
+
+static inline float m_abs(float x) { return x < 0.0f ? -x : x; }
+static inline float m_min(float a, float b) { return a < b ? a : b; }
+static inline float m_max(float a, float b) { return a > b ? a : b; }
+static inline float m_clamp(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+static inline float m_mix(float a, float b, float t) { return a + (b - a) * t; }
+static inline float m_smoothstep(float e0, float e1, float x)
+{
+    float t = m_clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
+static inline vec3 v3(float x, float y, float z) { vec3 r = { x, y, z }; return r; }
+static inline vec3 v3_add(vec3 a, vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+static inline vec3 v3_sub(vec3 a, vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline vec3 v3_mul(vec3 a, vec3 b) { return v3(a.x * b.x, a.y * b.y, a.z * b.z); }
+static inline vec3 v3_scale(vec3 a, float s) { return v3(a.x * s, a.y * s, a.z * s); }
+static inline vec3 v3_madd(vec3 a, vec3 b, float s) { return v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s); }
+static inline float v3_dot(vec3 a, vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline vec3 v3_cross(vec3 a, vec3 b)
+{
+    return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+static inline float v3_len(vec3 a) { return m_sqrt(v3_dot(a, a)); }
+static inline vec3 v3_norm(vec3 a)
+{
+    float l = v3_len(a);
+    return l > 0.0f ? v3_scale(a, 1.0f / l) : a;
+}
+static inline vec3 v3_lerp(vec3 a, vec3 b, float t) { return v3_madd(a, v3_sub(b, a), t); }
+
+mat4 m4_identity(void);
+mat4 m4_mul(mat4 a, mat4 b);                 /* a * b */
+mat4 m4_translate(vec3 t);
+mat4 m4_scale(vec3 s);
+mat4 m4_rotate(vec3 axis, float angle);      /* radians, right-handed */
+mat4 m4_perspective(float fovy, float aspect, float znear, float zfar);
+mat4 m4_lookat(vec3 eye, vec3 target, vec3 up);
+mat4 m4_frame(vec3 origin, vec3 x, vec3 y, vec3 z); /* columns x,y,z,origin */
+mat4 m4_inverse(mat4 a);
+mat4 m4_transpose(mat4 a);
+vec3 m4_point(mat4 a, vec3 p);               /* a * (p,1), no divide */
+vec3 m4_dir(mat4 a, vec3 d);                 /* a * (d,0) */
+
+#endif

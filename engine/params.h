@@ -1,0 +1,117 @@
+/* params: the parameter/track model. A parameter is a named float, int, bool, vec3
+ * or color with a slider range, either a constant or a track of keys interpolated the
+ * GNU Rocket way (step, linear, smooth, ramp). Parsing from INI text is params_ini.c. */
+#ifndef HL_PARAMS_H
+#define HL_PARAMS_H
+
+#include <stddef.h>
+#include "diag.h"
+
+#define PARAM_NAME_MAX 32 /* including the terminating NUL */
+
+typedef enum param_type {
+    PARAM_NONE,
+    PARAM_FLOAT,
+    PARAM_INT,
+    PARAM_BOOL,
+    PARAM_VEC3,
+    PARAM_COLOR,
+    PARAM_TYPE_COUNT
+} param_type;
+
+/* how the segment that starts at a key goes to the next key */
+typedef enum interp {
+    INTERP_NONE,
+    INTERP_STEP,   /* hold the key's value until the next key */
+    INTERP_LINEAR,
+    INTERP_SMOOTH, /* smoothstep: 3u^2 - 2u^3 */
+    INTERP_RAMP,   /* u^2 */
+    INTERP_COUNT
+} interp;
+
+typedef struct track_key {
+    float time;       /* seconds, scene-local */
+    float value[3];   /* scalars use value[0] */
+    interp mode;
+    int line;         /* source line, 0 if made in code */
+} track_key;
+
+typedef struct param {
+    char name[PARAM_NAME_MAX];
+    param_type type;
+    float value[3];   /* the constant (the declared value when there is a track) */
+    float min, max, step;
+    unsigned char has_range, has_step; /* written in the file, rather than defaults */
+    track_key *keys;  /* sorted by strictly increasing time; NULL when constant */
+    int nkeys;
+    int line;         /* line of the declaration in [params] */
+    int track_line;   /* line of the first [track.NAME] header, 0 if none */
+} param;
+
+typedef struct param_set {
+    param *items;
+    int count, cap;
+} param_set;
+
+int param_components(param_type t); /* 3 for vec3 and color, 1 otherwise */
+const char *param_type_name(param_type t);
+const char *interp_name(interp m);
+
+/* Value at scene time t: the constant, or the track (the first key's value before it, the
+ * last's after it). Ints and bools come out rounded; out[1], out[2] are 0 for scalars. */
+void param_eval(const param *p, float t, float out[3]);
+float param_evalf(const param *p, float t);
+
+/* Sets the constant, clamped to the range (and rounded for int and bool). */
+void param_set_value(param *p, const float v[3]);
+
+/* Inserts a key keeping the keys sorted; a key at an existing time replaces it.
+ * Returns the key's index, or -1 when out of memory. */
+int param_add_key(param *p, float time, const float v[3], interp mode, int line);
+
+int params_find(const param_set *s, const char *name); /* index or -1 */
+/* Appends a parameter with the type's default range and step, value 0 (min if 0 is out of
+ * range). NULL if the name does not fit PARAM_NAME_MAX or memory is out. The pointer is
+ * valid until the next params_add. The caller checks that the name is new. */
+param *params_add(param_set *s, const char *name, param_type type);
+void params_free(param_set *s);
+/* deep copy into *dst (overwritten, not freed); 0 on success, -1 when out of memory */
+int params_clone(param_set *dst, const param_set *src);
+
+/* Parses a scene parameter file held in memory (docs/formats.md). *out is overwritten
+ * (not freed) with every good line, even when others are wrong; each problem goes to
+ * diag naming path and line. Returns the number of errors (warnings do not count). */
+int params_parse_ini(param_set *out, const char *path, const char *text, size_t len);
+
+/* --- INI plumbing shared with the project file parser (params_ini.c) --- */
+
+typedef struct params_ini_scan params_ini_scan;
+struct params_ini_scan {
+    const char *path;  /* for messages */
+    void *user;
+    /* "[name]" at line: return nonzero to receive its entries; report unknown ones yourself */
+    int (*section)(params_ini_scan *s, const char *name, int line);
+    /* "name = value" (inline comment and surrounding blanks removed) in an accepted section */
+    void (*entry)(params_ini_scan *s, const char *name, const char *value, int line);
+    /* filled by the scan */
+    int errors;        /* errors reported through params_ini_error */
+    int empty;         /* the text held nothing but blanks */
+    int stop;          /* set to end the scan early */
+};
+
+/* Runs inih over text, checking each line first: NUL bytes and other binary data, lines
+ * too long for inih, malformed headers and lines, entries before any section, an empty
+ * file. Returns s->errors. */
+int params_ini_scan_text(params_ini_scan *s, const char *text, size_t len);
+/* report through diag and count; after many errors the scan stops */
+void params_ini_error(params_ini_scan *s, int line, const char *fmt, ...) HL_PRINTF(3, 4);
+void params_ini_warn(params_ini_scan *s, int line, const char *fmt, ...) HL_PRINTF(3, 4);
+/* A plain decimal number ("-1", "0.35", "2e-3"), finite, nothing else (no hex, inf, nan).
+ * Returns 1 and sets *out, or 0. */
+int params_parse_number(const char *s, float *out);
+/* a valid C / GLSL identifier that fits PARAM_NAME_MAX (no keyword check) */
+int params_is_identifier(const char *s);
+/* a printable, shortened copy of user text for messages */
+const char *params_shown(char *buf, size_t size, const char *s);
+
+#endif

@@ -1,0 +1,187 @@
+/* program: compile, link, swap on success, and bind parameters to uniforms. */
+#include <stdlib.h>
+#include <string.h>
+#include "clock.h"
+#include "diag.h"
+#include "program.h"
+
+static const char *const stage_prelude[STAGE_COUNT] = {
+    "#version 330 core\n#define VERTEX_SHADER 1\n",
+    "#version 330 core\n#define GEOMETRY_SHADER 1\n",
+    "#version 330 core\n#define FRAGMENT_SHADER 1\n",
+};
+static const char *const stage_name[STAGE_COUNT] = { "vertex", "geometry", "fragment" };
+static const GLenum stage_type[STAGE_COUNT] = { GL_VERTEX_SHADER, GL_GEOMETRY_SHADER, GL_FRAGMENT_SHADER };
+static const char *const std_names[U_COUNT] = {
+#define HL_U_NAME(e, s) s,
+    HL_STD_UNIFORMS(HL_U_NAME)
+#undef HL_U_NAME
+};
+
+static char *info_log(GLuint obj, int is_program)
+{
+    GLint len = 0;
+    if (is_program)
+        gl.GetProgramiv(obj, GL_INFO_LOG_LENGTH, &len);
+    else
+        gl.GetShaderiv(obj, GL_INFO_LOG_LENGTH, &len);
+    char *log = malloc((size_t)(len > 1 ? len : 1) + 1);
+    if (!log)
+        return NULL;
+    log[0] = 0;
+    if (len > 1) {
+        if (is_program)
+            gl.GetProgramInfoLog(obj, len, NULL, log);
+        else
+            gl.GetShaderInfoLog(obj, len, NULL, log);
+    }
+    return log;
+}
+
+int program_build(program *p, hl_read_fn read, void *user)
+{
+    double t0 = clock_ms();
+    shader_src src[STAGE_COUNT];
+    GLuint sh[STAGE_COUNT] = { 0 };
+    GLuint prog = 0;
+    int ok = 1;
+    memset(src, 0, sizeof src);
+
+    for (int s = 0; s < STAGE_COUNT && ok; s++) {
+        if (!p->path[s][0])
+            continue;
+        if (shader_expand(&src[s], p->path[s], stage_prelude[s], read, user)) {
+            ok = 0;
+            break;
+        }
+        sh[s] = gl.CreateShader(stage_type[s]);
+        const char *text = src[s].text;
+        gl.ShaderSource(sh[s], 1, &text, NULL);
+        gl.CompileShader(sh[s]);
+        GLint status = 0;
+        gl.GetShaderiv(sh[s], GL_COMPILE_STATUS, &status);
+        if (!status) {
+            char *log = info_log(sh[s], 0);
+            shader_report_log(&src[s], log ? log : "", stage_name[s]);
+            free(log);
+            ok = 0;
+        }
+    }
+    if (ok) {
+        prog = gl.CreateProgram();
+        static const char *const attrs[] = { "a_pos", "a_normal", "a_uv", "a_pos2", "a_normal2" };
+        for (int a = 0; a < 5; a++)
+            gl.BindAttribLocation(prog, (GLuint)a, attrs[a]);
+        for (int s = 0; s < STAGE_COUNT; s++)
+            if (sh[s])
+                gl.AttachShader(prog, sh[s]);
+        gl.LinkProgram(prog);
+        GLint status = 0;
+        gl.GetProgramiv(prog, GL_LINK_STATUS, &status);
+        if (!status) {
+            char *log = info_log(prog, 1);
+            diag_report(DIAG_ERROR, p->path[STAGE_FRAGMENT][0] ? p->path[STAGE_FRAGMENT] : p->path[STAGE_VERTEX],
+                        0, 0, "link failed: %s", log ? log : "");
+            free(log);
+            gl.DeleteProgram(prog);
+            prog = 0;
+            ok = 0;
+        }
+    }
+    for (int s = 0; s < STAGE_COUNT; s++)
+        if (sh[s])
+            gl.DeleteShader(sh[s]);
+    p->build_ms = clock_ms() - t0;
+    if (!ok) {
+        for (int s = 0; s < STAGE_COUNT; s++)
+            shader_src_free(&src[s]);
+        return -1;
+    }
+    /* swap: the new program replaces the last good one */
+    if (p->id)
+        gl.DeleteProgram(p->id);
+    p->id = prog;
+    for (int s = 0; s < STAGE_COUNT; s++) {
+        shader_src_free(&p->src[s]);
+        p->src[s] = src[s];
+    }
+    for (int u = 0; u < U_COUNT; u++)
+        p->loc[u] = gl.GetUniformLocation(prog, std_names[u]);
+    free(p->param_loc);
+    p->param_loc = NULL;
+    p->nparam = 0;
+    return 0;
+}
+
+void program_bind_params(program *p, const param_set *ps)
+{
+    free(p->param_loc);
+    p->param_loc = NULL;
+    p->nparam = 0;
+    if (!p->id || ps->count == 0)
+        return;
+    p->param_loc = malloc(sizeof(GLint) * 2 * (size_t)ps->count);
+    if (!p->param_loc)
+        return;
+    p->nparam = ps->count;
+    GLint *gltype = p->param_loc + ps->count;
+    for (int i = 0; i < ps->count; i++) {
+        p->param_loc[i] = gl.GetUniformLocation(p->id, ps->items[i].name);
+        gltype[i] = GL_FLOAT;
+    }
+    /* ints and bools may be declared int, bool or float in GLSL: set them the way the shader declares them */
+    GLint count = 0;
+    gl.GetProgramiv(p->id, GL_ACTIVE_UNIFORMS, &count);
+    for (GLint u = 0; u < count; u++) {
+        char name[64];
+        GLint size;
+        GLenum type;
+        gl.GetActiveUniform(p->id, (GLuint)u, sizeof name, NULL, &size, &type, name);
+        int i = params_find(ps, name);
+        if (i >= 0)
+            gltype[i] = (GLint)type;
+    }
+}
+
+void program_set_params(const program *p, const param_set *ps, float t)
+{
+    int n = p->nparam < ps->count ? p->nparam : ps->count;
+    const GLint *gltype = p->param_loc + p->nparam;
+    for (int i = 0; i < n; i++) {
+        GLint loc = p->param_loc[i];
+        if (loc < 0)
+            continue;
+        float v[3];
+        param_eval(&ps->items[i], t, v);
+        switch (gltype[i]) {
+        case GL_INT:
+        case GL_BOOL:
+            gl.Uniform1i(loc, (GLint)(v[0] + (v[0] < 0 ? -0.5f : 0.5f)));
+            break;
+        case GL_FLOAT_VEC3:
+            gl.Uniform3f(loc, v[0], v[1], v[2]);
+            break;
+        default:
+            gl.Uniform1f(loc, v[0]);
+            break;
+        }
+    }
+}
+
+int program_uses_file(const program *p, const char *path)
+{
+    for (int s = 0; s < STAGE_COUNT; s++)
+        if (p->path[s][0] && shader_src_uses(&p->src[s], path))
+            return 1;
+    return 0;
+}
+
+void program_free(program *p)
+{
+    if (p->id)
+        gl.DeleteProgram(p->id);
+    for (int s = 0; s < STAGE_COUNT; s++)
+        shader_src_free(&p->src[s]);
+    free(p->param_loc);
+    memset(p, 0, sizeof *p);
+}

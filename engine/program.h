@@ -1,0 +1,45 @@
+/* program: a GL program built from shader files (with #include), its standard
+ * uniforms, and the binding of parameters to uniforms of the same name. A rebuild
+ * compiles into a new program and swaps only on success, so the picture never goes. */
+#ifndef HL_PROGRAM_H
+#define HL_PROGRAM_H
+
+#include "gl.h"
+#include "params.h"
+#include "shader.h"
+
+typedef enum prog_stage { STAGE_VERTEX, STAGE_GEOMETRY, STAGE_FRAGMENT, STAGE_COUNT } prog_stage;
+
+/* uniforms every program may declare; set by the engine on each use */
+#define HL_STD_UNIFORMS(X) \
+    X(U_PROJ, "u_proj") X(U_VIEW, "u_view") X(U_MODEL, "u_model") X(U_NORMAL, "u_normal_mat") \
+    X(U_EYE, "u_eye") X(U_TIME, "u_time") X(U_GTIME, "u_global_time") X(U_RES, "u_resolution") \
+    X(U_CLIP, "u_clip") X(U_FADE, "u_fade")
+typedef enum std_uniform {
+#define HL_U_ENUM(e, s) e,
+    HL_STD_UNIFORMS(HL_U_ENUM)
+#undef HL_U_ENUM
+    U_COUNT
+} std_uniform;
+
+typedef struct program {
+    char path[STAGE_COUNT][256];  /* shader file per stage, "" when the stage is unused */
+    GLuint id;                    /* last good program, 0 before the first success */
+    shader_src src[STAGE_COUNT];  /* sources of the last good build (their file lists drive reloads) */
+    GLint loc[U_COUNT];
+    GLint *param_loc;             /* one per parameter of the bound set, -1 if not a uniform */
+    int nparam;
+    double build_ms;              /* compile + link time of the last build attempt */
+} program;
+
+/* compiles and links; on success replaces p->id, on failure keeps it and reports
+ * path:line:col errors through diag. Returns 0 on success. */
+int program_build(program *p, hl_read_fn read, void *user);
+/* resolves the uniform location of every parameter in ps (after each build) */
+void program_bind_params(program *p, const param_set *ps);
+/* uploads every bound parameter's value at time t */
+void program_set_params(const program *p, const param_set *ps, float t);
+int program_uses_file(const program *p, const char *path);
+void program_free(program *p);
+
+#endif

@@ -1,0 +1,75 @@
+/* scene: the interface a scene's C code implements, and the services it is built
+ * from. A scene draws its local time t as a pure function of t and its parameters:
+ * anything that accumulates is re-simulated (engine/sim.h), never carried between frames. */
+#ifndef HL_SCENE_H
+#define HL_SCENE_H
+
+#include <stddef.h>
+#include "hlmath.h"
+#include "mesh.h"
+#include "params.h"
+#include "program.h"
+
+#define SCENE_MAX_PROGRAMS 16
+
+typedef struct scene_ctx scene_ctx;
+
+typedef struct scene_def {
+    const char *name;
+    size_t state_size;                     /* zeroed block at ctx->state */
+    int (*init)(scene_ctx *c);             /* meshes, programs, parameter handles; 0 = ok */
+    void (*draw)(scene_ctx *c, float t);   /* t: seconds since the scene started */
+    void (*release)(scene_ctx *c);         /* GPU objects, allocations (programs are freed for it) */
+} scene_def;
+
+struct scene_ctx {
+    const scene_def *def;
+    const char *name;
+    char ini_path[256];
+    param_set params;
+    void *state;
+    float start, length;       /* place on the project timeline, seconds */
+    float t;                   /* local time of the frame being drawn */
+    int width, height;
+    program progs[SCENE_MAX_PROGRAMS];
+    int nprogs;
+    const program *cur;        /* program in use */
+    mat4 proj, view;
+    vec3 eye;
+    vec4 clip;                 /* world-space clip plane (x,y,z,d): keep where dot(n,p)+d >= 0 */
+    const char *root;          /* project directory */
+    hl_read_fn read;
+    void *read_user;
+    GLuint empty_vao;          /* for attribute-less draws */
+};
+
+/* registry of the scenes compiled into this build (scenes/registry.c) */
+const scene_def *scene_find(const char *name);
+int scene_count(void);
+const scene_def *scene_at(int i);
+
+/* services for scene code */
+program *scene_program(scene_ctx *c, const char *vs, const char *gs, const char *fs); /* names in shaders/; NULL on error */
+void scene_use(scene_ctx *c, const program *p);   /* binds it with the camera, time and parameter uniforms */
+void scene_model(scene_ctx *c, mat4 model);       /* u_model and u_normal_mat of the program in use */
+void scene_camera(scene_ctx *c, vec3 eye, vec3 target, vec3 up, float fovy_deg, float znear, float zfar);
+void scene_clip(scene_ctx *c, vec4 plane);        /* (0,0,0,0) disables */
+
+int scene_param(scene_ctx *c, const char *name);  /* handle, or -1 with an error naming the .ini */
+float scene_f(const scene_ctx *c, int h);         /* value at the frame's time */
+vec3 scene_v3(const scene_ctx *c, int h);
+float scene_f_at(const scene_ctx *c, int h, float t);
+
+/* uniforms by name on the program in use (silently ignored if the shader lacks them) */
+void scene_u1f(scene_ctx *c, const char *name, float v);
+void scene_u1i(scene_ctx *c, const char *name, int v);
+void scene_u3f(scene_ctx *c, const char *name, vec3 v);
+void scene_u4f(scene_ctx *c, const char *name, vec4 v);
+void scene_umat4(scene_ctx *c, const char *name, mat4 m);
+
+/* a triangle covering the screen (vertex shader uses gl_VertexID) */
+void scene_fullscreen(const scene_ctx *c);
+/* deterministic per-index random numbers in [0, 1) */
+float scene_hash(unsigned i, unsigned salt);
+
+#endif

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# cli_test: the hotloop command as a user runs it: info, render (one frame and a
+# sequence), sheet, and bad input (broken .ini files, shaders, include cycles, bad
+# options): each must name file and line, exit non-zero, and never crash.
+set -u
+build=${1:-build}
+hl="$PWD/$build/hotloop"
+pass=0 fail=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && sed 's/^/     | /' <<<"$2"; }
+
+# expect NAME RC PATTERN CMD...: exit status RC (never a signal) and stderr+stdout matching PATTERN
+expect() {
+    local name=$1 want=$2 pat=$3; shift 3
+    local out rc
+    out=$("$@" 2>&1); rc=$?
+    if [ "$rc" -ge 128 ]; then bad "$name (killed by signal $((rc - 128)))" "$out"; return; fi
+    if [ "$rc" -ne "$want" ]; then bad "$name (exit $rc, wanted $want)" "$out"; return; fi
+    if ! grep -qE -- "$pat" <<<"$out"; then bad "$name (no line matching '$pat')" "$out"; return; fi
+    ok "$name"
+}
+
+fresh() { rm -rf "$tmp/p"; mkdir -p "$tmp/p"; cp -r project.ini scenes shaders "$tmp/p/"; }
+
+# --- what works
+expect "version" 0 '^hotloop [0-9]' "$hl" --version
+expect "help names the commands" 0 'render .*--time' "$hl" --help
+expect "info lists scenes" 0 '^scene intro 0 ' "$hl" info
+out=$("$hl" info)
+if [ "$(grep -c '^scene ' <<<"$out")" -eq 4 ] && awk '/^length/ { exit !($2 >= 180) }' <<<"$out"; then
+    ok "info: four scenes, at least 180 s"
+else bad "info: four scenes, at least 180 s" "$out"; fi
+expect "render one frame" 0 'wrote' "$hl" render --time 10 --size 64x36 --samples 0 --out "$tmp/one.png"
+[ -s "$tmp/one.png" ] && ok "render wrote the PNG" || bad "render wrote the PNG"
+expect "render a sequence" 0 'wrote 5 frames' "$hl" render --from 60 --to 60.4 --fps 10 --size 32x18 --samples 0 --out "$tmp/seq"
+[ -s "$tmp/seq/frame_00004.png" ] && [ ! -e "$tmp/seq/frame_00005.png" ] && ok "sequence files named frame_NNNNN.png" \
+    || bad "sequence files named frame_NNNNN.png" "$(ls "$tmp/seq")"
+expect "--project elsewhere" 0 'length' "$hl" info --project "$PWD"
+
+# --- bad command lines
+expect "no command" 2 'usage' "$hl"
+expect "unknown command" 2 "unknown command 'frobnicate'" "$hl" frobnicate
+expect "unknown option" 2 "unknown option '--bogus'" "$hl" render --bogus
+expect "bad size" 2 'WxH' "$hl" render --time 1 --size 12 --out "$tmp/x.png"
+expect "bad number" 2 '--time needs a number' "$hl" render --time abc --out "$tmp/x.png"
+expect "render without --out" 2 'needs --out' "$hl" render --time 1
+expect "missing project" 1 'project.ini' "$hl" info --project "$tmp/nowhere"
+
+# --- bad .ini files: each names the file and line, exits 1
+bad_ini() { # NAME CONTENT PATTERN
+    fresh
+    printf '%b' "$2" >"$tmp/p/scenes/intro.ini"
+    expect "ini: $1" 1 "$3" "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+}
+bad_ini "unknown section" '[params]\nlight_pos = vec3 1 2 3\n[bogus]\nx = 1\n' 'scenes/intro.ini:3: error: .*bogus'
+bad_ini "bad number" '[params]\nlight_atten = 0.0x2\n' 'scenes/intro.ini:2: error'
+bad_ini "unterminated section" '[params]\nlight_atten = 0.1\n[track.light_atten\n' 'scenes/intro.ini:3: error'
+bad_ini "unknown type" '[params]\nlight_atten = quaternion 1\n' 'scenes/intro.ini:2: error'
+bad_ini "track of unknown parameter" '[params]\nlight_atten = 0.1\n[track.nothing]\n0 = 1\n' 'scenes/intro.ini:3: error'
+bad_ini "empty file" '' 'scenes/intro.ini.*error'
+bad_ini "binary garbage" '\x00\x01\xff\xfe[\x80\x81=\x00\n\x7f\x02' 'scenes/intro.ini:1: error'
+fresh
+head -c 4096 /dev/urandom >"$tmp/p/scenes/physics.ini"
+expect "ini: random bytes" 1 'scenes/physics.ini:[0-9]+: error' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+fresh
+sed -i 's/^\[scenes\]/[scenes/' "$tmp/p/project.ini"
+expect "project: unterminated section" 1 'project.ini:[0-9]+: error' "$hl" info --project "$tmp/p"
+fresh
+sed -i 's/^intro = .*/intro = -3/' "$tmp/p/project.ini"
+expect "project: negative length" 1 'project.ini:[0-9]+: error' "$hl" info --project "$tmp/p"
+fresh
+sed -i 's/^intro = .*/intro = 12\nnosuchscene = 10/' "$tmp/p/project.ini"
+expect "project: unknown scene" 1 "project.ini:[0-9]+: error: .*nosuchscene" "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+
+# --- bad shaders
+fresh
+rm "$tmp/p/shaders/lit.frag"
+expect "shader: missing file" 1 'shaders/lit.frag.*(cannot|missing|not found)' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+fresh
+line=$(grep -n 'void main' "$tmp/p/shaders/lit.frag" | cut -d: -f1)
+sed -i "$((line + 2))s/.*/    vec3 N = normalize(v_normal) +;/" "$tmp/p/shaders/lit.frag"
+expect "shader: syntax error at its line" 1 "shaders/lit.frag:$((line + 2)):[0-9]+: error" "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+fresh
+echo 'float broken_helper() { return undeclared_thing; }' >>"$tmp/p/shaders/common.glsl"
+n=$(wc -l <"$tmp/p/shaders/common.glsl")
+expect "shader: error inside an include maps to the include" 1 "shaders/common.glsl:$n(:[0-9]+)?: error" "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+fresh
+echo '#include "lit.frag"' >>"$tmp/p/shaders/common.glsl"
+expect "shader: include cycle" 1 'shaders/common.glsl:[0-9]+: error: .*(cycle|recursive)' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+fresh
+echo '#include "nope.glsl"' >>"$tmp/p/shaders/common.glsl"
+expect "shader: missing include names its includer" 1 'shaders/common.glsl:[0-9]+: error: .*nope.glsl' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
