@@ -43,6 +43,9 @@ $(LIB): $(LIB_OBJ)
 $(HOTLOOP): $(BUILD)/editor/main.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+$(BUILD)/bench/bench: $(BUILD)/bench/bench.o $(LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
@@ -62,13 +65,17 @@ test-san: $(DEPS_OK)
 	    tests/run.sh build/san
 
 # Regenerate the golden images on purpose (look at them before committing).
-golden: all
-	$(HOTLOOP) golden --out tests/golden
+golden: all $(BUILD)/tests/test_render
+	HOTLOOP_GOLDEN_UPDATE=1 $(BUILD)/tests/test_render
 
-bench: all
-	@bench/run.sh $(BUILD)
+# Figures, not pass/fail: milliseconds per frame, seek and compile times (docs/perf.md).
+bench: all $(BUILD)/bench/bench
+	$(BUILD)/bench/bench
 
 clean:
 	rm -rf build
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+
+# keep test objects (they are not intermediate files to delete)
+.SECONDARY:

@@ -61,9 +61,9 @@ static const uint8_t font_pts[] = {
     /* 9 */ P(0,0), P(6,0), P(8,2), P(8,10), P(6,12), P(2,12), P(0,10), P(0,7), P(2,5), P(8,5), GE,
     /*   */ GE,
     /* . */ P(0,0), GE,
-    /* , */ P(1,2), P(0,0), GE,
+    /* , */ P(1,2), P(1,1), P(0,0), GE,
     /* : */ P(0,0), PU, P(0,7), GE,
-    /* ; */ P(1,7), PU, P(1,2), P(0,0), GE,
+    /* ; */ P(1,7), PU, P(1,2), P(1,1), P(0,0), GE,
     /* ! */ P(0,4), P(0,12), PU, P(0,0), GE,
     /* ? */ P(0,9), P(0,10), P(2,12), P(6,12), P(8,10), P(8,8), P(6,6), P(4,6), P(4,4), PU, P(4,0), GE,
     /* - */ P(0,6), P(4,6), GE,
@@ -105,14 +105,14 @@ static int glyph_decode(int gi, font_stroke *out, int max, int *width)
             i++;
     int count = 0, w = 0;
     font_stroke cur;
-    cur.n = 0;
+    memset(&cur, 0, sizeof cur);
     for (;; p++) {
         if (*p == PU || *p == GE) {
             if (cur.n > 0) {
                 if (count < max)
                     out[count] = cur;
                 count++;
-                cur.n = 0;
+                memset(&cur, 0, sizeof cur);
             }
             if (*p == GE)
                 break;

@@ -15,7 +15,8 @@ typedef enum font_align { FONT_ALIGN_LEFT = 0, FONT_ALIGN_CENTER, FONT_ALIGN_RIG
 /* Zero fields take the defaults shown; a NULL desc means all defaults. */
 typedef struct font_desc {
     float size;       /* cap height in world units, default 1 */
-    float thickness;  /* stroke width as a fraction of size, default 0.12 (at most 0.5) */
+    float thickness;  /* stroke width as a fraction of size, default 0.12 (at most 0.5;
+                         counters start to fill above about 0.2) */
     float depth;      /* extrusion depth as a fraction of size, default 0.2 */
     float spacing;    /* extra advance between glyphs as fraction of size, default 0.15 */
     font_align align; /* about x = 0: left edge, centre or right edge of the text there */
@@ -30,7 +31,8 @@ int font_has_glyph(int ch);
  * last: the sum of the glyph advances less one spacing. 0 for an empty string. */
 float font_text_width(const char *text, const font_desc *d);
 
-/* Appends the text as a closed, flat-shaded solid: in the xy plane, baseline
+/* Appends the text as flat-shaded closed prisms, one per stroke segment (they
+ * overlap where strokes cross, with identical coplanar faces): in the xy plane, baseline
  * y = 0, cap height y = size, from z = -depth/2 to +depth/2, front face normal +z.
  * uv: u = 0..1 across the text's width, v = y / size.
  * Returns 0, or -1 when out of memory (the mesh is then left as it was). */

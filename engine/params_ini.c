@@ -63,18 +63,25 @@ void params_ini_warn(params_ini_scan *s, int line, const char *fmt, ...)
     va_end(ap);
 }
 
-const char *params_shown(char *buf, size_t size, const char *s)
+/* at most len bytes of s, stopping at a NUL */
+static const char *shown_n(char *buf, size_t size, const char *s, size_t len)
 {
-    size_t n = 0, max = size > 4 ? size - 4 : 0;
-    for (; *s && n < max; s++)
-        buf[n++] = (unsigned char)*s >= 32 && (unsigned char)*s < 127 ? *s : '?';
-    if (*s && size >= 4) {
+    size_t n = 0, i = 0, max = size > 4 ? size - 4 : 0;
+    if (size == 0)
+        return "";
+    for (; i < len && s[i] && n < max; i++)
+        buf[n++] = (unsigned char)s[i] >= 32 && (unsigned char)s[i] < 127 ? s[i] : '?';
+    if (i < len && s[i] && size >= 4) {
         memcpy(buf + n, "...", 3);
         n += 3;
     }
-    if (size > 0)
-        buf[n < size ? n : size - 1] = '\0';
+    buf[n < size ? n : size - 1] = '\0';
     return buf;
+}
+
+const char *params_shown(char *buf, size_t size, const char *s)
+{
+    return shown_n(buf, size, s, (size_t)-1);
 }
 
 /* ---- words and numbers ---- */
@@ -270,7 +277,13 @@ static void scan_section(scan_reader *r, const char *b, size_t n)
         rest++;
     if (rest < n && b[rest] != ';' && b[rest] != '#') {
         char shown[48];
-        params_ini_error(s, r->line, "unexpected text '%s' after ']'", params_shown(shown, sizeof shown, b + rest));
+        size_t junk = rest;
+        while (junk < n && !(b[junk] == ';' && is_blank(b[junk - 1])))
+            junk++;
+        while (junk > rest && is_blank(b[junk - 1]))
+            junk--;
+        params_ini_error(s, r->line, "unexpected text '%s' after ']'",
+                         shown_n(shown, sizeof shown, b + rest, junk - rest));
     }
     r->sec = s->section(s, name, r->line) ? SEC_OPEN : SEC_SKIP;
 }
@@ -325,11 +338,9 @@ static char *scan_read(char *str, int num, void *stream)
         if (r->sec == SEC_SKIP)
             return str;
     } else if (find_before_comment(b, n, 1) < 0) {
-        char line[48], shown[48];
-        memcpy(line, b, n < sizeof line - 1 ? n : sizeof line - 1);
-        line[n < sizeof line - 1 ? n : sizeof line - 1] = '\0';
+        char shown[48];
         params_ini_error(s, r->line, "expected 'name = value', '[section]' or a comment, not '%s'",
-                         params_shown(shown, sizeof shown, line));
+                         shown_n(shown, sizeof shown, b, n));
         return str;
     }
     memcpy(str, b, n);

@@ -9,8 +9,6 @@
 #define GRID_LIMIT 1.0e6f /* cell coordinates are clamped so the int conversion stays defined */
 #define MIN_SIZE 1.0e-4f  /* smallest radius or mass a ball gets */
 
-static int m_min_i(int a, int b) { return a < b ? a : b; }
-
 void phys_init(phys_world *w, const phys_desc *desc)
 {
     phys_desc d = { 0 };
@@ -25,7 +23,7 @@ void phys_init(phys_world *w, const phys_desc *desc)
     w->friction = m_max(d.friction, 0.0f);
     w->max_travel = d.max_travel > 0.0f ? m_min(d.max_travel, 0.9f) : 0.4f;
     w->max_substeps = d.max_substeps > 0 ? d.max_substeps : 256;
-    w->iterations = d.iterations > 0 ? d.iterations : 2;
+    w->iterations = d.iterations > 0 ? d.iterations : 4;
 }
 
 int phys_add_ball(phys_world *w, vec3 p, vec3 v, float r, float m)
@@ -72,7 +70,7 @@ int phys_add_cyl(phys_world *w, vec3 base, float r, float h, float cap_r)
  * 2 g_n pen of squared normal speed; that is taken back before e applies, so the bounce
  * keeps e^2 of the energy at contact, lifting the ball never adds energy, and a resting
  * ball (which only sank by this sub-step's gravity) settles at exactly zero speed. */
-static int static_contact(const phys_world *w, phys_ball *b, vec3 n, float pen, float h)
+static void static_contact(const phys_world *w, phys_ball *b, vec3 n, float pen, float h)
 {
     b->p = v3_madd(b->p, n, pen);
     float vn = v3_dot(b->v, n);
@@ -91,33 +89,31 @@ static int static_contact(const phys_world *w, phys_ball *b, vec3 n, float pen, 
         vt = vt_len > cut ? v3_scale(vt, (vt_len - cut) / vt_len) : v3(0.0f, 0.0f, 0.0f);
     }
     b->v = v3_madd(vt, n, out);
-    return gn > 0.0f; /* the surface holds the ball up */
 }
 
-static int collide_floor(const phys_world *w, phys_ball *b, float h)
+static void collide_floor(const phys_world *w, phys_ball *b, float h)
 {
     float pen = w->floor_y + b->r - b->p.y;
     if (!(pen > 0.0f))
-        return 0;
-    int s = static_contact(w, b, v3(0.0f, 1.0f, 0.0f), pen, h);
+        return;
+    static_contact(w, b, v3(0.0f, 1.0f, 0.0f), pen, h);
     b->p.y = w->floor_y + b->r; /* exact, so resting balls sit at y = r bit for bit */
-    return s;
 }
 
-static int collide_sphere(const phys_world *w, phys_ball *b, vec3 c, float r, float h)
+static void collide_sphere(const phys_world *w, phys_ball *b, vec3 c, float r, float h)
 {
     vec3 d = v3_sub(b->p, c);
     float rr = r + b->r;
     float d2 = v3_dot(d, d);
     if (d2 >= rr * rr)
-        return 0;
+        return;
     float dist = m_sqrt(d2);
     vec3 n = dist > 0.0f ? v3_scale(d, 1.0f / dist) : v3(0.0f, 1.0f, 0.0f);
-    return static_contact(w, b, n, rr - dist, h);
+    static_contact(w, b, n, rr - dist, h);
 }
 
 /* The solid cylinder side and flat top (the cap sphere is handled separately). */
-static int collide_cyl_body(const phys_world *w, phys_ball *b, const phys_cyl *c, float h)
+static void collide_cyl_body(const phys_world *w, phys_ball *b, const phys_cyl *c, float h)
 {
     vec3 q = v3_sub(b->p, c->base);
     float rho = m_sqrt(q.x * q.x + q.z * q.z);
@@ -129,46 +125,45 @@ static int collide_cyl_body(const phys_world *w, phys_ball *b, const phys_cyl *c
         vec3 d = v3(q.x - radial.x * c->r, q.y - yc, q.z - radial.z * c->r);
         float d2 = v3_dot(d, d);
         if (d2 >= rb * rb)
-            return 0;
+            return;
         float dist = m_sqrt(d2);
-        return static_contact(w, b, dist > 0.0f ? v3_scale(d, 1.0f / dist) : radial, rb - dist, h);
+        static_contact(w, b, dist > 0.0f ? v3_scale(d, 1.0f / dist) : radial, rb - dist, h);
     } else if (q.y >= c->h) {
         if (q.y - c->h < rb)
-            return static_contact(w, b, v3(0.0f, 1.0f, 0.0f), rb - (q.y - c->h), h);
+            static_contact(w, b, v3(0.0f, 1.0f, 0.0f), rb - (q.y - c->h), h);
     } else if (q.y <= 0.0f) {
         if (-q.y < rb)
-            return static_contact(w, b, v3(0.0f, -1.0f, 0.0f), rb + q.y, h);
+            static_contact(w, b, v3(0.0f, -1.0f, 0.0f), rb + q.y, h);
     } else {
         /* centre inside: leave by the nearest face; never downwards into the floor */
         float side = c->r - rho, top = c->h - q.y, bottom = q.y;
         int can_drop = c->base.y - rb > w->floor_y;
         if (side <= top && (side <= bottom || !can_drop))
-            return static_contact(w, b, radial, side + rb, h);
+            static_contact(w, b, radial, side + rb, h);
         else if (top <= bottom || !can_drop)
-            return static_contact(w, b, v3(0.0f, 1.0f, 0.0f), top + rb, h);
+            static_contact(w, b, v3(0.0f, 1.0f, 0.0f), top + rb, h);
         else
-            return static_contact(w, b, v3(0.0f, -1.0f, 0.0f), bottom + rb, h);
+            static_contact(w, b, v3(0.0f, -1.0f, 0.0f), bottom + rb, h);
     }
-    return 0;
 }
 
-static int collide_statics(const phys_world *w, phys_ball *b, float h)
+static void collide_statics(const phys_world *w, phys_ball *b, float h)
 {
-    int support = 0;
     for (int k = 0; k < w->ncyls; k++) {
         const phys_cyl *c = &w->cyls[k];
         if (c->r > 0.0f && c->h > 0.0f)
-            support |= collide_cyl_body(w, b, c, h);
+            collide_cyl_body(w, b, c, h);
         if (c->cap_r > 0.0f)
-            support |= collide_sphere(w, b, v3(c->base.x, c->base.y + c->h, c->base.z), c->cap_r, h);
+            collide_sphere(w, b, v3(c->base.x, c->base.y + c->h, c->base.z), c->cap_r, h);
     }
-    return support | collide_floor(w, b, h); /* last, so no sub-step ends below the floor */
+    collide_floor(w, b, h); /* last, so no sub-step ends below the floor */
 }
 
 /* Impulse along the line of centres, j = -(1 + e) vn / (1/ma + 1/mb): momentum is
- * exchanged for any masses and kinetic energy drops by (1 - e^2) mu vn^2 / 2. The
- * overlap is split by inverse mass, which keeps the centre of mass (and so the
- * potential energy) where it was. */
+ * exchanged for any masses and kinetic energy drops by (1 - e^2) mu vn^2 / 2. Below
+ * the speed gravity adds in two sub-steps the contact is resting (e = 0), so piles do
+ * not buzz with tiny bounces. The overlap is split by inverse mass, which keeps the
+ * centre of mass (and so the potential energy) where it was. */
 static void collide_pair(const phys_world *w, phys_ball *a, phys_ball *b, float slow)
 {
     vec3 d = v3_sub(b->p, a->p);
@@ -208,52 +203,19 @@ static int grid_bucket(int x, int y, int z)
 }
 
 /* Per sub-step scratch, on the stack: a uniform hashed grid with cells twice the
- * largest radius (an overlapping pair always lies in neighbouring cells; a counting
- * sort keeps each bucket in index order) and the live balls sorted from the lowest up
- * along gravity, so that support from the floor travels up a pile in one pass. */
+ * largest radius (an overlapping pair always lies in neighbouring cells); a counting
+ * sort keeps each bucket in index order. */
 typedef struct broad {
     int start[GRID_BUCKETS + 1];
     int items[PHYS_MAX_BALLS];
     int cell[PHYS_MAX_BALLS][3];
-    int order[PHYS_MAX_BALLS];
-    int rank[PHYS_MAX_BALLS];
-    float key[PHYS_MAX_BALLS];
+    int order[PHYS_MAX_BALLS]; /* live balls, by index */
     int nlive;
-    unsigned char support[PHYS_MAX_BALLS];
 } broad;
-
-static int lower(const broad *g, int a, int b)
-{
-    return g->key[a] < g->key[b] || (g->key[a] == g->key[b] && a < b);
-}
-
-/* bottom-up merge sort of order[0..n): stable, no recursion, same result everywhere */
-static void sort_order(broad *g, int *tmp)
-{
-    int n = g->nlive;
-    int *src = g->order, *dst = tmp;
-    for (int width = 1; width < n; width *= 2) {
-        for (int lo = 0; lo < n; lo += 2 * width) {
-            int mid = m_min_i(lo + width, n), hi = m_min_i(lo + 2 * width, n);
-            int i = lo, j = mid, k = lo;
-            while (i < mid && j < hi)
-                dst[k++] = lower(g, src[j], src[i]) ? src[j++] : src[i++];
-            while (i < mid)
-                dst[k++] = src[i++];
-            while (j < hi)
-                dst[k++] = src[j++];
-        }
-        int *t = src;
-        src = dst;
-        dst = t;
-    }
-    if (src != g->order)
-        memcpy(g->order, src, (size_t)n * sizeof *src);
-}
 
 static void broad_build(const phys_world *w, broad *g)
 {
-    int bucket[PHYS_MAX_BALLS], fill[GRID_BUCKETS], tmp[PHYS_MAX_BALLS];
+    int bucket[PHYS_MAX_BALLS], fill[GRID_BUCKETS];
     float rmax = 0.0f;
     g->nlive = 0;
     for (int i = 0; i < w->nballs; i++)
@@ -261,6 +223,8 @@ static void broad_build(const phys_world *w, broad *g)
             rmax = m_max(rmax, w->balls[i].r);
             g->order[g->nlive++] = i;
         }
+    if (g->nlive == 0)
+        return;
     float inv = 1.0f / (2.0f * rmax);
     memset(g->start, 0, sizeof g->start);
     for (int k = 0; k < g->nlive; k++) {
@@ -271,47 +235,19 @@ static void broad_build(const phys_world *w, broad *g)
         g->cell[i][2] = grid_coord(b->p.z * inv);
         bucket[i] = grid_bucket(g->cell[i][0], g->cell[i][1], g->cell[i][2]);
         g->start[bucket[i] + 1]++;
-        g->key[i] = -v3_dot(w->gravity, b->p);
-        g->support[i] = 0;
     }
     for (int k = 0; k < GRID_BUCKETS; k++)
         g->start[k + 1] += g->start[k];
     memcpy(fill, g->start, sizeof fill);
     for (int k = 0; k < g->nlive; k++)
         g->items[fill[bucket[g->order[k]]]++] = g->order[k];
-    for (int k = 0; k < g->nlive; k++)
-        g->rank[g->order[k]] = k;
 }
 
-/* Contact phase after the collisions (shock propagation): a ball resting on a supported
- * lower ball is treated against it as against the floor, with no bounce, which is what
- * keeps a pile from sagging and boiling. Only supported balls take part, so balls in
- * flight keep exchanging momentum exactly. */
-static void shock_pair(phys_world *w, broad *g, int ia, int ib)
-{
-    const phys_ball *a = &w->balls[ia];
-    phys_ball *b = &w->balls[ib];
-    vec3 d = v3_sub(b->p, a->p);
-    float rr = a->r + b->r;
-    float d2 = v3_dot(d, d);
-    if (d2 >= rr * rr)
-        return;
-    float dist = m_sqrt(d2);
-    vec3 n = dist > 0.0f ? v3_scale(d, 1.0f / dist) : v3(0.0f, 1.0f, 0.0f);
-    float vn = v3_dot(v3_sub(b->v, a->v), n);
-    if (vn < 0.0f)
-        b->v = v3_madd(b->v, n, -vn);
-    if (-v3_dot(w->gravity, n) > 0.0f)
-        g->support[ib] = 1;
-}
-
-/* Visits each overlapping candidate pair once, the lower ball first, from the bottom up. */
-static void collide_balls(phys_world *w, broad *g, int shock, float slow)
+/* Visits each candidate pair once, in index order. */
+static void collide_balls(phys_world *w, const broad *g, float slow)
 {
     for (int k = 0; k < g->nlive; k++) {
         int i = g->order[k];
-        if (shock && !g->support[i])
-            continue;
         int seen[27], nseen = 0;
         for (int dz = -1; dz <= 1; dz++)
             for (int dy = -1; dy <= 1; dy++)
@@ -325,23 +261,17 @@ static void collide_balls(phys_world *w, broad *g, int shock, float slow)
                     seen[nseen++] = bk;
                     for (int m = g->start[bk]; m < g->start[bk + 1]; m++) {
                         int j = g->items[m];
-                        if (g->rank[j] <= k)
-                            continue;
-                        if (shock)
-                            shock_pair(w, g, i, j);
-                        else
+                        if (j > i)
                             collide_pair(w, &w->balls[i], &w->balls[j], slow);
                     }
                 }
     }
 }
 
-static void collide_all_statics(phys_world *w, broad *g, float h)
+static void collide_all_statics(phys_world *w, const broad *g, float h)
 {
-    for (int k = 0; k < g->nlive; k++) {
-        int i = g->order[k];
-        g->support[i] |= (unsigned char)collide_statics(w, &w->balls[i], h);
-    }
+    for (int k = 0; k < g->nlive; k++)
+        collide_statics(w, &w->balls[g->order[k]], h);
 }
 
 static int substep_count(const phys_world *w, float dt)
@@ -382,7 +312,7 @@ void phys_step(phys_world *w, float dt)
         if (g.nlive == 0)
             continue;
         for (int it = 0; it < w->iterations; it++) {
-            collide_balls(w, &g, 0, slow);
+            collide_balls(w, &g, slow);
             collide_all_statics(w, &g, h);
         }
     }

@@ -35,7 +35,7 @@ typedef struct phys_desc {
     float friction;          /* 0: Coulomb coefficient at the floor and cylinders (0 = none) */
     float max_travel;        /* 0.4: a ball moves at most this fraction of its radius per sub-step */
     int max_substeps;        /* 256 */
-    int iterations;          /* 2: contact passes per sub-step (stiffer piles) */
+    int iterations;          /* 4: contact passes per sub-step (stiffer piles) */
 } phys_desc;
 
 typedef struct phys_world {

@@ -40,7 +40,7 @@ const void *sim_seek_time(sim *s, float t);
  * (a few ulps of slack); t < 0 or NaN gives 0. Everyone converts through this. */
 int sim_step_of_time(const sim *s, float t);
 
-/* The step the current state is at. */
+/* The step the working state is at; -1 before the first seek or after an invalidation. */
 int sim_current_step(const sim *s);
 
 /* Drops what depends on steps after step (the inputs changed from there on);

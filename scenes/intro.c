@@ -1,35 +1,409 @@
-/* intro: placeholder while the scene is written. */
+/* intro: the title card (thesis 4.2.1). Trees of cylinders, joint spheres and leaf disks
+ * grow level by level on a Perlin-noise disk, the title's words circle it in 3D, soft
+ * coloured squares fill the background and round point sprites twinkle in front. */
+#include "font.h"
 #include "scene.h"
 
-typedef struct intro_state { gpu_mesh ball; program *lit; } intro_state;
+#define INTRO_TREES 6          /* most trees */
+#define INTRO_LEVELS 6         /* most branching levels */
+#define INTRO_BRANCHES 640     /* branch budget for all trees together */
+#define INTRO_SPARKS 600       /* point sprites uploaded; spark_count draws a prefix */
+#define INTRO_BATCH 48         /* instances per draw: 48 mat4 fit GL 3.3's minimum uniform space */
+#define INTRO_TAPER 0.7f       /* top radius of a branch over its bottom radius */
+#define INTRO_WORDS 6
 
-static int init(scene_ctx *c)
+static const char *const intro_words[INTRO_WORDS] = {
+    "HOTLOOP", "PRESENTS", "LUMEN", "PROCEDURAL", "128 KB", "2011 / 2026",
+};
+
+typedef struct intro_branch {
+    int parent, level, tree, tip;  /* tip: on the last level, carries leaves */
+    float attach;                  /* where on the parent it starts, fraction of its length */
+    float azim, tilt;              /* about the parent's axis, then away from it */
+    float len, rad;                /* full-grown size */
+    float jitter, phase;           /* growth delay and sway phase, from scene_hash */
+} intro_branch;
+
+/* a run of instances of one mesh, drawn with one call; each instance's colour rides in
+ * the unused bottom row of its model matrix (intro_obj.vert takes it out again) */
+typedef struct intro_batch {
+    const gpu_mesh *mesh;
+    float glow;
+    int two_sided;
+    int n;
+    mat4 m[INTRO_BATCH];
+} intro_batch;
+
+enum { P_GROWTH, P_LEAVES, P_TEXT, P_SPARKS, P_DISK, P_TREE_COUNT, P_TREE_DEPTH, P_TREE_SEED, P_TREE_RING,
+       P_TREE_HEIGHT, P_TREE_RADIUS, P_TREE_SPREAD, P_TREE_FORK, P_TREE_SPIN, P_SWAY_AMP, P_SWAY_SPEED,
+       P_BARK_A, P_BARK_B, P_TIP_COLOR, P_LEAF_A, P_LEAF_B, P_LEAF_SIZE, P_LEAF_GLOW, P_DISK_RADIUS,
+       P_RIM_COLOR, P_TEXT_RADIUS, P_TEXT_HEIGHT, P_TEXT_SIZE, P_TEXT_SPIN, P_TEXT_COLOR, P_TEXT_GLOW,
+       P_SPARK_COUNT, P_CAM_HEIGHT, P_CAM_DIST, P_CAM_TARGET, P_CAM_DRIFT, P_CAM_FOV, P_AO, P_COUNT };
+
+static const char *const intro_param_names[P_COUNT] = {
+    "growth", "leaves", "text", "sparks", "disk", "tree_count", "tree_depth", "tree_seed", "tree_ring",
+    "tree_height", "tree_radius", "tree_spread", "tree_fork", "tree_spin", "sway_amp", "sway_speed",
+    "bark_a", "bark_b", "tip_color", "leaf_a", "leaf_b", "leaf_size", "leaf_glow", "disk_radius",
+    "rim_color", "text_radius", "text_height", "text_size", "text_spin", "text_color", "text_glow",
+    "spark_count", "cam_height", "cam_dist", "cam_target", "cam_drift", "cam_fov", "ground_ao",
+};
+
+typedef struct intro_state {
+    gpu_mesh cyl, sphere, cone, leaf, disk, rim, sparks;
+    gpu_mesh words[INTRO_WORDS];
+    float word_width[INTRO_WORDS];   /* at cap height 1 */
+    program *obj, *ground, *bg, *spark;
+    GLint obj_inst, obj_arc, obj_glow, ground_trees;
+    int p[P_COUNT];
+    /* rebuilt every frame from the parameters: scratch, never read across frames */
+    intro_branch br[INTRO_BRANCHES];
+    mat4 frame[INTRO_BRANCHES];      /* rigid frame at the branch's base, y along it */
+    float cur_len[INTRO_BRANCHES];
+    vec3 tree_base[INTRO_TREES];
+    float tree_size[INTRO_TREES];
+    intro_batch batch[5];
+} intro_state;
+
+enum { B_BRANCH, B_JOINT, B_COLLAR, B_LEAF, B_BLOSSOM, B_COUNT };
+
+static float ease(float x)
 {
-    intro_state *s = c->state;
-    mesh_data m = mesh_sphere(&(mesh_desc){ .slices = 48, .stacks = 24 });
-    s->ball = mesh_upload(&m);
-    mesh_free(&m);
-    s->lit = scene_program(c, "lit.vert", NULL, "lit.frag");
-    return s->lit ? 0 : -1;
+    return m_smoothstep(0.0f, 1.0f, x);
+}
+
+static void batch_flush(scene_ctx *c, intro_state *s, intro_batch *b)
+{
+    if (b->n == 0)
+        return;
+    if (b->two_sided)
+        gl.Disable(GL_CULL_FACE);
+    gl.Uniform1f(s->obj_glow, b->glow);
+    gl.UniformMatrix4fv(s->obj_inst, b->n, GL_FALSE, b->m[0].m);
+    mesh_draw_instanced(b->mesh, b->n);
+    if (b->two_sided)
+        gl.Enable(GL_CULL_FACE);
+    b->n = 0;
+    (void)c;
+}
+
+static void batch_add(scene_ctx *c, intro_state *s, intro_batch *b, mat4 m, vec3 color)
+{
+    m.m[3] = color.x;
+    m.m[7] = color.y;
+    m.m[11] = color.z;
+    b->m[b->n++] = m;
+    if (b->n == INTRO_BATCH)
+        batch_flush(c, s, b);
+}
+
+/* a single instance outside the batches (a word, the plinth) */
+static void draw_one(intro_state *s, const gpu_mesh *g, mat4 m, vec3 color, float glow)
+{
+    m.m[3] = color.x;
+    m.m[7] = color.y;
+    m.m[11] = color.z;
+    gl.Uniform1f(s->obj_glow, glow);
+    gl.UniformMatrix4fv(s->obj_inst, 1, GL_FALSE, m.m);
+    mesh_draw_instanced(g, 1);
+}
+
+/* rigid frame * scale: the shape the instanced shader's normal fix expects */
+static mat4 scaled(mat4 frame, vec3 sc)
+{
+    return m4_mul(frame, m4_scale(sc));
+}
+
+/* Lays the branches out breadth first, so a parent always precedes its children. */
+static int grow_trees(const scene_ctx *c, intro_state *s)
+{
+    int trees = (int)m_clamp(scene_f(c, s->p[P_TREE_COUNT]), 1, INTRO_TREES);
+    int depth = (int)m_clamp(scene_f(c, s->p[P_TREE_DEPTH]), 1, INTRO_LEVELS);
+    unsigned seed = (unsigned)scene_f(c, s->p[P_TREE_SEED]) * 64u;
+    float ring = scene_f(c, s->p[P_TREE_RING]), height = scene_f(c, s->p[P_TREE_HEIGHT]);
+    float radius = scene_f(c, s->p[P_TREE_RADIUS]), spread = scene_f(c, s->p[P_TREE_SPREAD]);
+    float fork = scene_f(c, s->p[P_TREE_FORK]);
+    int n = 0;
+    for (int k = 0; k < trees; k++) {
+        /* tree 0 stands in the centre, the others on a ring around it */
+        float a = (float)k / (float)(trees > 1 ? trees - 1 : 1) * M_TAU_F + 0.6f + scene_hash(k, seed + 1) * 0.4f;
+        float big = k == 0 ? 1.25f : 0.8f + 0.3f * scene_hash(k, seed + 2);
+        s->tree_base[k] = k == 0 ? v3(0, 0, 0) : v3(m_sin(a) * ring, 0, m_cos(a) * ring);
+        s->tree_size[k] = big;
+        intro_branch *b = &s->br[n++];
+        *b = (intro_branch){ .parent = -1, .tree = k, .tip = depth == 1, .attach = 1.0f };
+        b->azim = a;
+        b->tilt = k == 0 ? 0.04f : 0.1f + 0.12f * scene_hash(k, seed + 3); /* ring trees lean out */
+        b->len = height * big;
+        b->rad = radius * big;
+        b->jitter = 0.0f;
+        b->phase = scene_hash(k, seed + 4) * M_TAU_F;
+    }
+    for (int i = 0; i < n; i++) {
+        intro_branch p = s->br[i];
+        if (p.level + 1 >= depth)
+            continue;
+        int kids = 2 + (scene_hash((unsigned)i, seed + 5) < fork ? 1 : 0);
+        float turn = scene_hash((unsigned)i, seed + 6) * M_TAU_F;
+        for (int j = 0; j < kids && n < INTRO_BRANCHES; j++) {
+            unsigned h = (unsigned)i * 4u + (unsigned)j;
+            intro_branch *b = &s->br[n++];
+            *b = (intro_branch){ .parent = i, .level = p.level + 1, .tree = p.tree };
+            b->tip = b->level + 1 >= depth;
+            b->attach = j == 2 ? 0.55f + 0.2f * scene_hash(h, seed + 7) : 1.0f;
+            b->azim = turn + ((float)j + 0.35f * scene_hash(h, seed + 8)) * M_TAU_F / (float)kids;
+            b->tilt = spread * (0.6f + 0.7f * scene_hash(h, seed + 9));
+            b->len = p.len * (0.6f + 0.22f * scene_hash(h, seed + 10));
+            b->rad = p.rad * INTRO_TAPER;
+            b->jitter = scene_hash(h, seed + 11);
+            b->phase = scene_hash(h, seed + 12) * M_TAU_F;
+        }
+    }
+    return n;
+}
+
+static void draw_trees(scene_ctx *c, intro_state *s, float t)
+{
+    int n = grow_trees(c, s);
+    int depth = (int)m_clamp(scene_f(c, s->p[P_TREE_DEPTH]), 1, INTRO_LEVELS);
+    float growth = scene_f(c, s->p[P_GROWTH]) * (float)depth, leaves = scene_f(c, s->p[P_LEAVES]);
+    float sway = scene_f(c, s->p[P_SWAY_AMP]), speed = scene_f(c, s->p[P_SWAY_SPEED]);
+    float spin = scene_f(c, s->p[P_TREE_SPIN]) * t, leaf_size = scene_f(c, s->p[P_LEAF_SIZE]);
+    vec3 bark_a = scene_v3(c, s->p[P_BARK_A]), bark_b = scene_v3(c, s->p[P_BARK_B]);
+    vec3 tipc = scene_v3(c, s->p[P_TIP_COLOR]);
+    vec3 leaf_a = scene_v3(c, s->p[P_LEAF_A]), leaf_b = scene_v3(c, s->p[P_LEAF_B]);
+    vec3 X = v3(1, 0, 0), Y = v3(0, 1, 0), Z = v3(0, 0, 1);
+
+    for (int i = 0; i < n; i++) {
+        const intro_branch *b = &s->br[i];
+        /* one level after another; siblings start a little apart */
+        float g = ease(m_clamp((growth - (float)b->level) * 1.3f - b->jitter * 0.3f, 0.0f, 1.0f));
+        /* thin twigs sway more; two sines at unrelated rates so it never looks looped */
+        float w = sway * (0.25f + (float)b->level) / (float)depth;
+        float sx = w * m_sin(t * speed * (0.8f + 0.1f * (float)b->level) + b->phase);
+        float sz = 0.6f * w * m_sin(t * speed * 0.63f + b->phase * 1.7f);
+        mat4 base;
+        if (b->parent < 0)
+            base = m4_mul(m4_translate(s->tree_base[b->tree]), m4_rotate(Y, spin * (b->tree & 1 ? -1.0f : 1.0f)));
+        else
+            base = m4_mul(s->frame[b->parent], m4_translate(v3(0, b->attach * s->cur_len[b->parent], 0)));
+        base = m4_mul(base, m4_rotate(Y, b->azim));
+        base = m4_mul(base, m4_rotate(X, b->tilt + sx));
+        base = m4_mul(base, m4_rotate(Z, sz));
+        s->frame[i] = base;
+        s->cur_len[i] = b->len * g;
+        if (g <= 0.0f)
+            continue;
+        float h = scene_hash((unsigned)b->tree, 99);
+        vec3 bark = v3_lerp(bark_a, bark_b, h);
+        vec3 col = v3_lerp(bark, tipc, (float)b->level / (float)(depth > 1 ? depth - 1 : 1) * 0.8f);
+        float r = b->rad * m_mix(0.45f, 1.0f, g);
+        batch_add(c, s, &s->batch[B_BRANCH], scaled(base, v3(r, b->len * g, r)), col);
+        /* a knuckle where it leaves its parent, a flared root collar for a trunk */
+        if (b->parent >= 0) {
+            float j = r * 1.12f * m_min(1.0f, g * 4.0f);
+            batch_add(c, s, &s->batch[B_JOINT], scaled(base, v3(j, j, j)), v3_lerp(col, tipc, 0.25f));
+        } else {
+            float cr = b->rad * 2.2f * g;
+            batch_add(c, s, &s->batch[B_COLLAR], scaled(base, v3(cr, cr * 0.9f, cr)), bark);
+        }
+        if (!b->tip || leaves <= 0.0f)
+            continue;
+        /* a blossom at the tip and a few leaf disks around it, each opening on its own */
+        mat4 tip = m4_mul(base, m4_translate(v3(0, b->len * g, 0)));
+        unsigned salt = (unsigned)i * 8u;
+        vec3 lc = v3_lerp(leaf_a, leaf_b, scene_hash(salt, 21));
+        float open = ease(m_clamp(leaves * 1.6f - scene_hash(salt, 22) * 0.6f, 0.0f, 1.0f));
+        float bs = leaf_size * 0.55f * open;
+        if (bs > 0.0f)
+            batch_add(c, s, &s->batch[B_BLOSSOM], scaled(tip, v3(bs, bs * 0.85f, bs)), lc);
+        for (int k = 0; k < 3; k++) {
+            float o = ease(m_clamp(leaves * 1.6f - scene_hash(salt + (unsigned)k, 23) * 0.6f, 0.0f, 1.0f));
+            if (o <= 0.0f)
+                continue;
+            float az = ((float)k + scene_hash(salt + (unsigned)k, 24) * 0.5f) * M_TAU_F / 3.0f;
+            float flutter = 0.15f * m_sin(t * speed * 1.9f + b->phase + (float)k);
+            mat4 l = m4_mul(tip, m4_rotate(Y, az));
+            l = m4_mul(l, m4_rotate(X, 0.9f + 0.5f * scene_hash(salt + (unsigned)k, 25) + flutter));
+            l = m4_mul(l, m4_translate(v3(0, leaf_size * 0.8f * o, 0)));
+            float ls = leaf_size * o;
+            vec3 kc = v3_lerp(lc, tipc, 0.3f * scene_hash(salt + (unsigned)k, 26));
+            batch_add(c, s, &s->batch[B_LEAF], scaled(l, v3(ls * 0.55f, ls, ls)), kc);
+        }
+    }
+    for (int b = 0; b < B_COUNT; b++)
+        batch_flush(c, s, &s->batch[b]);
+}
+
+static void draw_text(scene_ctx *c, intro_state *s, float t)
+{
+    float text = scene_f(c, s->p[P_TEXT]) * (float)INTRO_WORDS;
+    float R = scene_f(c, s->p[P_TEXT_RADIUS]), size = scene_f(c, s->p[P_TEXT_SIZE]);
+    float y0 = scene_f(c, s->p[P_TEXT_HEIGHT]), spin = scene_f(c, s->p[P_TEXT_SPIN]) * t;
+    vec3 col = scene_v3(c, s->p[P_TEXT_COLOR]);
+    float total = 0.0f;
+    for (int w = 0; w < INTRO_WORDS; w++)
+        total += s->word_width[w] * size;
+    float gap = (M_TAU_F * R - total) / (float)INTRO_WORDS, along = 0.0f;
+    float glow = scene_f(c, s->p[P_TEXT_GLOW]);
+    for (int w = 0; w < INTRO_WORDS; w++) {
+        float wlen = s->word_width[w] * size;
+        float ang = (along + wlen * 0.5f) / R - spin;
+        along += wlen + gap;
+        float e = ease(m_clamp(text - (float)w, 0.0f, 1.0f));
+        if (e <= 0.0f)
+            continue;
+        /* each word rises out of the floor and unfolds to full height */
+        mat4 m = m4_mul(m4_rotate(v3(0, 1, 0), ang), m4_translate(v3(0, y0 - (1.0f - e) * size * 1.5f, 0)));
+        m = m4_mul(m, m4_scale(v3(size, size * e, size)));
+        gl.Uniform1f(s->obj_arc, R / size);
+        draw_one(s, &s->words[w], m, col, glow);
+    }
+    gl.Uniform1f(s->obj_arc, 0.0f);
+}
+
+static void draw_ground(scene_ctx *c, intro_state *s)
+{
+    float r = scene_f(c, s->p[P_DISK_RADIUS]) * ease(scene_f(c, s->p[P_DISK]));
+    if (r <= 0.0f)
+        return;
+    /* the plinth's rim first, with the instanced material */
+    scene_use(c, s->obj);
+    mat4 rim = m4_scale(v3(r, 0.25f, r));
+    rim.m[13] = -0.25f;
+    draw_one(s, &s->rim, rim, scene_v3(c, s->p[P_RIM_COLOR]), 0.0f);
+
+    scene_use(c, s->ground);
+    scene_model(c, m4_scale(v3(r, 1, r)));
+    /* soft contact shadows: xz of each trunk and the blob's radius, grown with the tree */
+    float ao[INTRO_TREES * 4] = { 0 };
+    int trees = (int)m_clamp(scene_f(c, s->p[P_TREE_COUNT]), 1, INTRO_TREES);
+    float g = m_clamp(scene_f(c, s->p[P_GROWTH]) * 2.0f, 0.0f, 1.0f) * scene_f(c, s->p[P_AO]);
+    for (int k = 0; k < trees; k++) {
+        ao[k * 4 + 0] = s->tree_base[k].x;
+        ao[k * 4 + 1] = s->tree_base[k].z;
+        ao[k * 4 + 2] = scene_f(c, s->p[P_TREE_HEIGHT]) * s->tree_size[k] * 0.9f;
+        ao[k * 4 + 3] = g;
+    }
+    gl.Uniform4fv(s->ground_trees, INTRO_TREES, ao);
+    mesh_draw(&s->disk);
+}
+
+static void draw_sparks(scene_ctx *c, intro_state *s)
+{
+    int n = (int)m_clamp(scene_f(c, s->p[P_SPARK_COUNT]), 0, INTRO_SPARKS);
+    if (n <= 0 || scene_f(c, s->p[P_SPARKS]) <= 0.0f)
+        return;
+    scene_use(c, s->spark);
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_ONE, GL_ONE);
+    gl.DepthMask(GL_FALSE);
+    gl.BindVertexArray(s->sparks.vao);
+    gl.DrawArrays(GL_POINTS, 0, n);
+    gl.DepthMask(GL_TRUE);
+    gl.Disable(GL_BLEND);
 }
 
 static void draw(scene_ctx *c, float t)
 {
     intro_state *s = c->state;
-    gl.ClearColor(0.05f, 0.06f, 0.1f, 1);
+    float drift = scene_f(c, s->p[P_CAM_DRIFT]);
+    float h = scene_f(c, s->p[P_CAM_HEIGHT]), d = scene_f(c, s->p[P_CAM_DIST]);
+    vec3 eye = v3(m_sin(t * 0.11f) * drift, h + m_sin(t * 0.07f) * drift * 0.3f, d);
+    scene_camera(c, eye, v3(0, scene_f(c, s->p[P_CAM_TARGET]), 0), v3(0, 1, 0), scene_f(c, s->p[P_CAM_FOV]), 0.1f,
+                 100);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    scene_camera(c, v3(m_sin(t * 0.3f) * 4, 1.5f, m_cos(t * 0.3f) * 4), v3(0, 0, 0), v3(0, 1, 0), 50, 0.1f, 100);
-    scene_use(c, s->lit);
-    scene_u3f(c, "u_color", v3(0.8f, 0.3f, 0.2f));
-    scene_u3f(c, "u_spec", v3(1, 1, 1));
-    scene_u1f(c, "u_shininess", 40);
-    mesh_draw(&s->ball);
+
+    /* the squares behind everything */
+    gl.Disable(GL_DEPTH_TEST);
+    gl.DepthMask(GL_FALSE);
+    scene_use(c, s->bg);
+    scene_fullscreen(c);
+    gl.DepthMask(GL_TRUE);
+    gl.Enable(GL_DEPTH_TEST);
+
+    /* trees first so the ground's contact shadows read the frame's tree layout */
+    scene_use(c, s->obj);
+    draw_trees(c, s, t);
+    draw_text(c, s, t);
+    draw_ground(c, s);
+    draw_sparks(c, s);
+}
+
+/* text at cap height 1, centred on x = 0; intro_obj.vert bends it around the ring */
+static gpu_mesh word_mesh(const char *text, float *width)
+{
+    font_desc fd = { .size = 1.0f, .thickness = 0.14f, .depth = 0.3f, .align = FONT_ALIGN_CENTER };
+    mesh_data m = { 0 };
+    font_text_mesh(&m, text, &fd);
+    *width = font_text_width(text, &fd);
+    gpu_mesh g = mesh_upload(&m);
+    mesh_free(&m);
+    return g;
+}
+
+static gpu_mesh upload_free(mesh_data m)
+{
+    gpu_mesh g = mesh_upload(&m);
+    mesh_free(&m);
+    return g;
+}
+
+static int init(scene_ctx *c)
+{
+    intro_state *s = c->state;
+    for (int i = 0; i < P_COUNT; i++)
+        if ((s->p[i] = scene_param(c, intro_param_names[i])) < 0)
+            return -1;
+    s->obj = scene_program(c, "intro_obj.vert", NULL, "intro_obj.frag");
+    s->ground = scene_program(c, "lit.vert", NULL, "intro_ground.frag");
+    s->bg = scene_program(c, "fullscreen.vert", NULL, "intro_bg.frag");
+    s->spark = scene_program(c, "intro_spark.vert", NULL, "intro_spark.frag");
+    if (!s->obj || !s->ground || !s->bg || !s->spark)
+        return -1;
+    s->obj_inst = gl.GetUniformLocation(s->obj->id, "u_inst");
+    s->obj_arc = gl.GetUniformLocation(s->obj->id, "u_arc");
+    s->obj_glow = gl.GetUniformLocation(s->obj->id, "u_glow");
+    s->ground_trees = gl.GetUniformLocation(s->ground->id, "u_trees");
+
+    s->cyl = upload_free(mesh_cylinder(&(mesh_desc){ .slices = 14, .radius = 1, .radius2 = INTRO_TAPER }));
+    s->sphere = upload_free(mesh_sphere(&(mesh_desc){ .slices = 16, .stacks = 10 }));
+    s->cone = upload_free(mesh_cone(&(mesh_desc){ .slices = 16 }));
+    s->leaf = upload_free(mesh_disk(&(mesh_desc){ .slices = 12 }));
+    s->disk = upload_free(mesh_disk(&(mesh_desc){ .slices = 128 }));
+    s->rim = upload_free(mesh_cylinder(&(mesh_desc){ .slices = 128 }));
+    for (int w = 0; w < INTRO_WORDS; w++)
+        s->words[w] = word_mesh(intro_words[w], &s->word_width[w]);
+    s->batch[B_BRANCH] = (intro_batch){ .mesh = &s->cyl };
+    s->batch[B_JOINT] = (intro_batch){ .mesh = &s->sphere };
+    s->batch[B_COLLAR] = (intro_batch){ .mesh = &s->cone };
+    s->batch[B_LEAF] = (intro_batch){ .mesh = &s->leaf, .two_sided = 1, .glow = 0.15f };
+    s->batch[B_BLOSSOM] = (intro_batch){ .mesh = &s->sphere, .glow = 0.35f };
+
+    /* sparks: pos, normal = (phase, twinkle rate, colour mix), uv = (size, threshold) */
+    mesh_data m = { 0 };
+    if (mesh_reserve(&m, INTRO_SPARKS, 0))
+        return -1;
+    for (unsigned i = 0; i < INTRO_SPARKS; i++) {
+        float a = scene_hash(i, 301) * M_TAU_F, r = 1.5f + 9.0f * m_sqrt(scene_hash(i, 302));
+        mesh_vertex v = { 0 };
+        v.pos = v3(m_sin(a) * r, -0.5f + 8.0f * scene_hash(i, 303), m_cos(a) * r * 0.8f - 1.0f);
+        v.normal = v3(scene_hash(i, 304), 0.5f + scene_hash(i, 305), scene_hash(i, 306));
+        v.uv = (vec2){ 0.5f + scene_hash(i, 307), scene_hash(i, 308) * 0.85f };
+        v.pos2 = v.pos;
+        mesh_add_vertex(&m, v);
+    }
+    s->sparks = upload_free(m);
+    return 0;
 }
 
 static void release(scene_ctx *c)
 {
     intro_state *s = c->state;
-    mesh_release(&s->ball);
+    gpu_mesh *all[] = { &s->cyl, &s->sphere, &s->cone, &s->leaf, &s->disk, &s->rim, &s->sparks };
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+        mesh_release(all[i]);
+    for (int w = 0; w < INTRO_WORDS; w++)
+        mesh_release(&s->words[w]);
 }
 
 const scene_def scene_intro = { "intro", sizeof(intro_state), init, draw, release };

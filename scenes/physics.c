@@ -1,35 +1,407 @@
-/* physics: placeholder while the scene is written. */
+/* physics: the mirror-floor scene (thesis 3.6, 3.7, 4.2.3). Cylinders grow out of a
+ * stencil-masked mirror floor and throw balls that fall, bounce, and collide; the ball
+ * world is re-simulated through engine/sim.h, so any frame is a pure function of t. */
+#include "physics.h"
 #include "scene.h"
+#include "sim.h"
 
-typedef struct physics_state { gpu_mesh ball; program *lit; } physics_state;
+#define SIM_DT (1.0f / 60.0f)
+#define SIM_LENGTH 48.0f
+#define BATCH 96 /* PHYSICS_BATCH in physics_ball.vert: two vec4 arrays stay well under GL 3.3's uniform minimum */
+#define MAX_CYLS 12
+
+/* the simulated state: plain data, copied by the checkpoints */
+typedef struct world_state {
+    phys_world w;
+    float acc[MAX_CYLS];        /* balls owed by each cylinder (rate * time, whole ones emitted) */
+    int born[PHYS_MAX_BALLS];   /* step at which the ball in each slot was emitted */
+    int emitted;
+} world_state;
+
+enum {
+    P_CAM_DIST, P_CAM_HEIGHT, P_CAM_TARGET_Y, P_CAM_SPIN, P_CAM_ANGLE, P_CAM_FOV,
+    P_GROW, P_GROW_STAGGER, P_CYL_COUNT, P_CYL_RING, P_CYL_H_MIN, P_CYL_H_MAX, P_CYL_RADIUS, P_CAP_RADIUS,
+    P_EMIT_RATE, P_MAX_BALLS, P_BALL_RADIUS, P_BALL_SIZE_VAR, P_SPEED_H, P_SPEED_V, P_SPEED_V_LOW,
+    P_GRAVITY, P_RESTITUTION, P_BALL_RESTITUTION, P_FRICTION,
+    P_BALL_SAT, P_BALL_VAL, P_CYL_COLOR, P_CAP_COLOR, P_CAP_ALPHA, P_LIGHT_POS, P_FOG_COLOR, P_FLOOR_RADIUS,
+    P_COUNT
+};
+
+static const char *const param_names[P_COUNT] = {
+    "cam_dist", "cam_height", "cam_target_y", "cam_spin", "cam_angle", "cam_fov",
+    "grow", "grow_stagger", "cyl_count", "cyl_ring", "cyl_h_min", "cyl_h_max", "cyl_radius", "cap_radius",
+    "emit_rate", "max_balls", "ball_radius", "ball_size_var", "speed_h", "speed_v", "speed_v_low",
+    "gravity", "restitution", "ball_restitution", "friction",
+    "ball_sat", "ball_val", "cyl_color", "cap_color", "cap_alpha", "light_pos", "fog_color", "floor_radius",
+};
+
+typedef struct physics_state {
+    int h[P_COUNT];
+    sim *sim;
+    gpu_mesh ball, cyl, cap, floor;
+    program *lit, *balls, *glass, *floorp;
+    GLint loc_ball, loc_ball_col;
+} physics_state;
+
+/* a cylinder's place and full size, from the layout parameters (constant in time) */
+typedef struct cyl_layout {
+    vec3 base;
+    float r, h, cap_r, hue;
+} cyl_layout;
+
+static int cyl_count(const scene_ctx *c, const physics_state *s)
+{
+    int n = (int)scene_f_at(c, s->h[P_CYL_COUNT], 0.0f);
+    return n < 1 ? 1 : (n > MAX_CYLS ? MAX_CYLS : n);
+}
+
+static cyl_layout layout_of(const scene_ctx *c, const physics_state *s, int i, int n)
+{
+    cyl_layout l;
+    float a = (float)i * (2.0f * M_PI_F / (float)n) + 0.4f;
+    float ring = scene_f_at(c, s->h[P_CYL_RING], 0.0f) * (1.0f + 0.22f * m_sin((float)i * 2.1f + 0.5f));
+    float hmin = scene_f_at(c, s->h[P_CYL_H_MIN], 0.0f), hmax = scene_f_at(c, s->h[P_CYL_H_MAX], 0.0f);
+    l.base = v3(m_cos(a) * ring, 0.0f, m_sin(a) * ring);
+    l.h = hmin + (hmax - hmin) * m_fract((float)i * 0.618034f + 0.31f); /* heights shuffled around the ring */
+    l.r = scene_f_at(c, s->h[P_CYL_RADIUS], 0.0f);
+    l.cap_r = scene_f_at(c, s->h[P_CAP_RADIUS], 0.0f);
+    l.hue = m_fract((float)i / (float)n + 0.55f);
+    return l;
+}
+
+/* growth of cylinder i in [0, 1] at time t: the grow track swept along the cylinders,
+ * one after another, each overlapping the next by the stagger */
+static float growth_at(const scene_ctx *c, const physics_state *s, int i, int n, float t)
+{
+    float g = scene_f_at(c, s->h[P_GROW], t);
+    float sp = scene_f_at(c, s->h[P_GROW_STAGGER], 0.0f);
+    float k = n > 1 ? (float)i / (float)(n - 1) : 0.0f;
+    return m_clamp(g * (1.0f + sp) - sp * k, 0.0f, 1.0f);
+}
+
+/* current size of a cylinder for its growth: the width comes first, then the length */
+static void grown_size(const cyl_layout *l, float g, float *r, float *h, float *cap_r)
+{
+    float gw = m_smoothstep(0.0f, 0.35f, g), gh = m_smoothstep(0.15f, 1.0f, g);
+    *r = l->r * gw;
+    *h = l->h * gh;
+    *cap_r = l->cap_r * gw;
+}
+
+static void world_init(void *state, void *user)
+{
+    scene_ctx *c = user;
+    physics_state *s = c->state;
+    world_state *ws = state;
+    phys_desc d = {
+        .gravity = v3(0.0f, -scene_f_at(c, s->h[P_GRAVITY], 0.0f), 0.0f),
+        .restitution = scene_f_at(c, s->h[P_RESTITUTION], 0.0f),
+        .ball_restitution = scene_f_at(c, s->h[P_BALL_RESTITUTION], 0.0f),
+        .friction = scene_f_at(c, s->h[P_FRICTION], 0.0f),
+    };
+    phys_init(&ws->w, &d);
+    int n = cyl_count(c, s);
+    for (int i = 0; i < n; i++)
+        phys_add_cyl(&ws->w, layout_of(c, s, i, n).base, 0.0f, 0.0f, 0.0f);
+}
+
+/* Ball k's start: the horizontal direction and speed, and the vertical speed, are
+ * trigonometric functions of k; the lower the cylinder, the harder it throws upward. */
+static void emit(const scene_ctx *c, const physics_state *s, world_state *ws, const cyl_layout *l, float lo,
+                 int step)
+{
+    int k = ws->emitted;
+    float fk = (float)k;
+    float r = scene_f_at(c, s->h[P_BALL_RADIUS], 0.0f) *
+              (1.0f + scene_f_at(c, s->h[P_BALL_SIZE_VAR], 0.0f) * (scene_hash((unsigned)k, 7u) - 0.5f));
+    float a = fk * 2.3999632f + 0.6f * m_sin(fk * 0.37f);
+    float sh = scene_f_at(c, s->h[P_SPEED_H], 0.0f) * (0.45f + 0.55f * m_abs(m_sin(fk * 1.13f + 0.4f)));
+    float sv = (scene_f_at(c, s->h[P_SPEED_V], 0.0f) + scene_f_at(c, s->h[P_SPEED_V_LOW], 0.0f) * lo) *
+               (0.85f + 0.15f * m_cos(fk * 0.71f));
+    vec3 p = v3_add(l->base, v3(0.0f, l->h + l->cap_r + r + 0.01f, 0.0f));
+    vec3 v = v3(m_cos(a) * sh, sv, m_sin(a) * sh);
+    int slot = phys_add_ball(&ws->w, p, v, r, r * r * r / 0.003f);
+    if (slot < 0)
+        return;
+    ws->born[slot] = step;
+    ws->emitted++;
+}
+
+static void world_step(void *state, int step, void *user)
+{
+    scene_ctx *c = user;
+    physics_state *s = c->state;
+    world_state *ws = state;
+    float t = (float)step * SIM_DT;
+    int n = cyl_count(c, s);
+    int max_balls = (int)scene_f_at(c, s->h[P_MAX_BALLS], 0.0f);
+    float hmin = scene_f_at(c, s->h[P_CYL_H_MIN], 0.0f), hmax = scene_f_at(c, s->h[P_CYL_H_MAX], 0.0f);
+    float rate = scene_f_at(c, s->h[P_EMIT_RATE], t);
+    for (int i = 0; i < n && i < ws->w.ncyls; i++) {
+        cyl_layout l = layout_of(c, s, i, n);
+        float g = growth_at(c, s, i, n, t);
+        phys_cyl *pc = &ws->w.cyls[i];
+        grown_size(&l, g, &pc->r, &pc->h, &pc->cap_r);
+        if (g < 1.0f)
+            continue;
+        ws->acc[i] += rate * SIM_DT;
+        /* cylinders take turns by index, so two throwing together never change order */
+        if (ws->acc[i] >= 1.0f && ws->emitted < max_balls) {
+            ws->acc[i] -= 1.0f;
+            float lo = hmax > hmin ? (hmax - l.h) / (hmax - hmin) : 0.0f;
+            emit(c, s, ws, &l, lo, step);
+        }
+    }
+    phys_step(&ws->w, SIM_DT);
+}
+
+static vec3 hsv(float h, float sat, float val)
+{
+    h = m_fract(h) * 6.0f;
+    float r = m_clamp(m_abs(h - 3.0f) - 1.0f, 0.0f, 1.0f);
+    float g = m_clamp(2.0f - m_abs(h - 2.0f), 0.0f, 1.0f);
+    float b = m_clamp(2.0f - m_abs(h - 4.0f), 0.0f, 1.0f);
+    return v3_scale(v3_lerp(v3(1.0f, 1.0f, 1.0f), v3(r, g, b), sat), val);
+}
 
 static int init(scene_ctx *c)
 {
     physics_state *s = c->state;
-    mesh_data m = mesh_sphere(&(mesh_desc){ .slices = 48, .stacks = 24 });
+    for (int i = 0; i < P_COUNT; i++)
+        if ((s->h[i] = scene_param(c, param_names[i])) < 0)
+            return -1;
+    mesh_data m = mesh_sphere(&(mesh_desc){ .slices = 20, .stacks = 12 });
     s->ball = mesh_upload(&m);
     mesh_free(&m);
+    m = mesh_sphere(&(mesh_desc){ .slices = 32, .stacks = 16 });
+    s->cap = mesh_upload(&m);
+    mesh_free(&m);
+    m = mesh_cylinder(&(mesh_desc){ .slices = 32, .stacks = 1, .radius = 1.0f, .radius2 = 1.0f, .caps = 1 });
+    s->cyl = mesh_upload(&m);
+    mesh_free(&m);
+    m = mesh_disk(&(mesh_desc){ .slices = 96, .radius = 1.0f });
+    s->floor = mesh_upload(&m);
+    mesh_free(&m);
+
     s->lit = scene_program(c, "lit.vert", NULL, "lit.frag");
-    return s->lit ? 0 : -1;
+    s->balls = scene_program(c, "physics_ball.vert", NULL, "physics_ball.frag");
+    s->glass = scene_program(c, "lit.vert", NULL, "physics_glass.frag");
+    s->floorp = scene_program(c, "physics_floor.vert", NULL, "physics_floor.frag");
+    if (!s->lit || !s->balls || !s->glass || !s->floorp)
+        return -1;
+    s->loc_ball = gl.GetUniformLocation(s->balls->id, "u_ball");
+    s->loc_ball_col = gl.GetUniformLocation(s->balls->id, "u_ball_col");
+
+    s->sim = sim_create(&(sim_desc){
+        .state_size = sizeof(world_state),
+        .init = world_init,
+        .step = world_step,
+        .user = c,
+        .dt = SIM_DT,
+        .max_steps = (int)(SIM_LENGTH / SIM_DT) + 1,
+        .checkpoint_every = 60,
+    });
+    return s->sim ? 0 : -1;
+}
+
+/* what one pass draws: the real scene (mirror = 0) or its reflection in the floor */
+typedef struct pass {
+    const world_state *ws;
+    mat4 mirror;
+    float t;
+    int reflected;
+} pass;
+
+static mat4 placed(const pass *p, mat4 m) { return m4_mul(p->mirror, m); }
+
+static void use(scene_ctx *c, const pass *p, const program *prog)
+{
+    scene_use(c, prog);
+    if (p->reflected) {
+        /* the mirrored scene is lit by the mirrored light, so it shows the real lighting */
+        vec3 lp = scene_v3(c, ((physics_state *)c->state)->h[P_LIGHT_POS]);
+        scene_u3f(c, "light_pos", v3(lp.x, -lp.y, lp.z));
+    }
+}
+
+static void draw_cylinders(scene_ctx *c, const pass *p)
+{
+    physics_state *s = c->state;
+    const phys_world *w = &p->ws->w;
+    vec3 base_col = scene_v3(c, s->h[P_CYL_COLOR]);
+    use(c, p, s->lit);
+    scene_u3f(c, "u_spec", v3(0.9f, 0.9f, 0.9f));
+    scene_u1f(c, "u_shininess", 60.0f);
+    for (int i = 0; i < w->ncyls; i++) {
+        const phys_cyl *pc = &w->cyls[i];
+        if (pc->r <= 0.0f || pc->h <= 0.0f)
+            continue;
+        vec3 tint = hsv(m_fract((float)i / (float)w->ncyls + 0.55f), 0.6f, 1.0f);
+        scene_u3f(c, "u_color", v3_mul(base_col, tint));
+        scene_u3f(c, "u_emissive", v3_scale(tint, 0.04f));
+        scene_model(c, placed(p, m4_mul(m4_translate(pc->base), m4_scale(v3(pc->r, pc->h, pc->r)))));
+        mesh_draw(&s->cyl);
+    }
+    scene_u3f(c, "u_emissive", v3(0, 0, 0));
+}
+
+static void draw_balls(scene_ctx *c, const pass *p)
+{
+    physics_state *s = c->state;
+    const world_state *ws = p->ws;
+    float pos[BATCH * 4], col[BATCH * 4];
+    float sat = scene_f(c, s->h[P_BALL_SAT]), val = scene_f(c, s->h[P_BALL_VAL]);
+    int now = sim_step_of_time(s->sim, p->t), n = 0;
+    use(c, p, s->balls);
+    scene_model(c, p->mirror);
+    for (int i = 0; i <= ws->w.nballs; i++) {
+        if (i < ws->w.nballs && ws->w.balls[i].alive) {
+            const phys_ball *b = &ws->w.balls[i];
+            /* a new ball swells out of its cap over a fifth of a second */
+            float age = (float)(now - ws->born[i]) * SIM_DT;
+            float grow = m_smoothstep(0.0f, 0.2f, age);
+            vec3 rgb = hsv((float)i * 0.618034f, sat, val);
+            pos[n * 4 + 0] = b->p.x;
+            pos[n * 4 + 1] = b->p.y;
+            pos[n * 4 + 2] = b->p.z;
+            pos[n * 4 + 3] = b->r * (0.3f + 0.7f * grow);
+            col[n * 4 + 0] = rgb.x;
+            col[n * 4 + 1] = rgb.y;
+            col[n * 4 + 2] = rgb.z;
+            col[n * 4 + 3] = 1.0f;
+            n++;
+        }
+        if (n == BATCH || (i == ws->w.nballs && n > 0)) {
+            gl.Uniform4fv(s->loc_ball, n, pos);
+            gl.Uniform4fv(s->loc_ball_col, n, col);
+            mesh_draw_instanced(&s->ball, n);
+            n = 0;
+        }
+    }
+}
+
+/* translucent caps, far to near, each back faces then front faces; depth is not written */
+static void draw_caps(scene_ctx *c, const pass *p)
+{
+    physics_state *s = c->state;
+    const phys_world *w = &p->ws->w;
+    int order[PHYS_MAX_CYLS], n = 0;
+    float dist[PHYS_MAX_CYLS];
+    for (int i = 0; i < w->ncyls; i++) {
+        const phys_cyl *pc = &w->cyls[i];
+        if (pc->cap_r <= 0.0f)
+            continue;
+        vec3 centre = m4_point(p->mirror, v3(pc->base.x, pc->base.y + pc->h, pc->base.z));
+        vec3 d = v3_sub(centre, c->eye);
+        float d2 = v3_dot(d, d);
+        int j = n++;
+        while (j > 0 && dist[j - 1] < d2) { /* insertion sort, ties keep index order */
+            dist[j] = dist[j - 1];
+            order[j] = order[j - 1];
+            j--;
+        }
+        dist[j] = d2;
+        order[j] = i;
+    }
+    if (n == 0)
+        return;
+    vec3 cap_col = scene_v3(c, s->h[P_CAP_COLOR]);
+    use(c, p, s->glass);
+    scene_u1f(c, "u_alpha", scene_f(c, s->h[P_CAP_ALPHA]));
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl.DepthMask(GL_FALSE);
+    for (int k = 0; k < n; k++) {
+        const phys_cyl *pc = &w->cyls[order[k]];
+        vec3 tint = hsv(m_fract((float)order[k] / (float)w->ncyls + 0.55f), 0.35f, 1.0f);
+        scene_u3f(c, "u_color", v3_mul(cap_col, tint));
+        vec3 centre = v3(pc->base.x, pc->base.y + pc->h, pc->base.z);
+        scene_model(c, placed(p, m4_mul(m4_translate(centre), m4_scale(v3(pc->cap_r, pc->cap_r, pc->cap_r)))));
+        gl.CullFace(GL_FRONT);
+        mesh_draw(&s->cap);
+        gl.CullFace(GL_BACK);
+        mesh_draw(&s->cap);
+    }
+    gl.DepthMask(GL_TRUE);
+    gl.Disable(GL_BLEND);
+}
+
+static void draw_world(scene_ctx *c, const pass *p)
+{
+    draw_cylinders(c, p);
+    draw_balls(c, p);
+    draw_caps(c, p);
+}
+
+static void draw_floor(scene_ctx *c)
+{
+    physics_state *s = c->state;
+    float fr = scene_f(c, s->h[P_FLOOR_RADIUS]);
+    scene_use(c, s->floorp);
+    scene_model(c, m4_scale(v3(fr, 1.0f, fr)));
+    mesh_draw(&s->floor);
 }
 
 static void draw(scene_ctx *c, float t)
 {
     physics_state *s = c->state;
-    gl.ClearColor(0.05f, 0.06f, 0.1f, 1);
-    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    scene_camera(c, v3(m_sin(t * 0.3f) * 4, 1.5f, m_cos(t * 0.3f) * 4), v3(0, 0, 0), v3(0, 1, 0), 50, 0.1f, 100);
-    scene_use(c, s->lit);
-    scene_u3f(c, "u_color", v3(0.8f, 0.3f, 0.2f));
-    scene_u3f(c, "u_spec", v3(1, 1, 1));
-    scene_u1f(c, "u_shininess", 40);
-    mesh_draw(&s->ball);
+    const world_state *ws = sim_seek_time(s->sim, t);
+    if (!ws)
+        return;
+
+    vec3 fog = scene_v3(c, s->h[P_FOG_COLOR]);
+    gl.ClearColor(fog.x, fog.y, fog.z, 1.0f);
+    gl.ClearStencil(0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+
+    float ang = scene_f(c, s->h[P_CAM_ANGLE]) + scene_f(c, s->h[P_CAM_SPIN]) * t;
+    float dist = scene_f(c, s->h[P_CAM_DIST]);
+    vec3 eye = v3(m_sin(ang) * dist, scene_f(c, s->h[P_CAM_HEIGHT]), m_cos(ang) * dist);
+    scene_camera(c, eye, v3(0.0f, scene_f(c, s->h[P_CAM_TARGET_Y]), 0.0f), v3(0.0f, 1.0f, 0.0f),
+                 scene_f(c, s->h[P_CAM_FOV]), 0.1f, 200.0f);
+
+    /* 1. the floor marks the stencil, nothing else */
+    gl.Enable(GL_STENCIL_TEST);
+    gl.StencilFunc(GL_ALWAYS, 1, 0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    gl.DepthMask(GL_FALSE);
+    draw_floor(c);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.DepthMask(GL_TRUE);
+
+    /* 2. the mirrored scene inside the mark: y scaled by -1 turns the winding, and the
+     * clip plane drops whatever would come up from below the floor */
+    gl.StencilFunc(GL_EQUAL, 1, 0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    gl.FrontFace(GL_CW);
+    scene_clip(c, (vec4){ 0.0f, -1.0f, 0.0f, 0.001f });
+    pass mirrored = { ws, m4_scale(v3(1.0f, -1.0f, 1.0f)), t, 1 };
+    draw_world(c, &mirrored);
+    scene_clip(c, (vec4){ 0.0f, 0.0f, 0.0f, 0.0f });
+    gl.FrontFace(GL_CCW);
+    gl.Disable(GL_STENCIL_TEST);
+
+    /* 3. the floor over the reflection: its own light plus alpha times what is behind */
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_ONE, GL_SRC_ALPHA);
+    draw_floor(c);
+    gl.Disable(GL_BLEND);
+
+    /* 4. the real scene, translucent caps last */
+    pass real = { ws, m4_identity(), t, 0 };
+    draw_world(c, &real);
 }
 
 static void release(scene_ctx *c)
 {
     physics_state *s = c->state;
+    sim_destroy(s->sim);
+    s->sim = NULL;
     mesh_release(&s->ball);
+    mesh_release(&s->cap);
+    mesh_release(&s->cyl);
+    mesh_release(&s->floor);
 }
 
 const scene_def scene_physics = { "physics", sizeof(physics_state), init, draw, release };

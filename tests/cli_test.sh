@@ -61,10 +61,10 @@ bad_ini "unterminated section" '[params]\nlight_atten = 0.1\n[track.light_atten\
 bad_ini "unknown type" '[params]\nlight_atten = quaternion 1\n' 'scenes/intro.ini:2: error'
 bad_ini "track of unknown parameter" '[params]\nlight_atten = 0.1\n[track.nothing]\n0 = 1\n' 'scenes/intro.ini:3: error'
 bad_ini "empty file" '' 'scenes/intro.ini.*error'
-bad_ini "binary garbage" '\x00\x01\xff\xfe[\x80\x81=\x00\n\x7f\x02' 'scenes/intro.ini:1: error'
+bad_ini "binary garbage" '\x00\x01\xff\xfe[\x80\x81=\x00\n\x7f\x02' 'scenes/intro.ini:1(:[0-9]+)?: error'
 fresh
 head -c 4096 /dev/urandom >"$tmp/p/scenes/physics.ini"
-expect "ini: random bytes" 1 'scenes/physics.ini:[0-9]+: error' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+expect "ini: random bytes" 1 'scenes/physics.ini:[0-9]+(:[0-9]+)?: error' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
 fresh
 sed -i 's/^\[scenes\]/[scenes/' "$tmp/p/project.ini"
 expect "project: unterminated section" 1 'project.ini:[0-9]+: error' "$hl" info --project "$tmp/p"
@@ -89,7 +89,7 @@ n=$(wc -l <"$tmp/p/shaders/common.glsl")
 expect "shader: error inside an include maps to the include" 1 "shaders/common.glsl:$n(:[0-9]+)?: error" "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
 fresh
 echo '#include "lit.frag"' >>"$tmp/p/shaders/common.glsl"
-expect "shader: include cycle" 1 'shaders/common.glsl:[0-9]+: error: .*(cycle|recursive)' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
+expect "shader: include cycle" 1 'shaders/(common.glsl|lit.frag):[0-9]+: error: .*include cycle: .*common.glsl' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
 fresh
 echo '#include "nope.glsl"' >>"$tmp/p/shaders/common.glsl"
 expect "shader: missing include names its includer" 1 'shaders/common.glsl:[0-9]+: error: .*nope.glsl' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"

@@ -461,7 +461,8 @@ static void test_errors_fixture(void **state)
     const param *p = &s.items[a];
     /* keys 0, 2 (first), 1.5, 4, in time order; the default range grew to hold 7 */
     assert_int_equal(p->nkeys, 4);
-    assert_true(p->keys[0].time == 0.0f && p->keys[1].time == 1.5f && p->keys[2].time == 2.0f && p->keys[3].time == 4.0f);
+    assert_true(p->keys[0].time == 0.0f && p->keys[1].time == 1.5f);
+    assert_true(p->keys[2].time == 2.0f && p->keys[3].time == 4.0f);
     assert_true(p->keys[2].value[0] == 0.1f);
     assert_true(p->keys[3].value[0] == 7.0f && p->max >= 7.0f && p->min == 0.0f);
     const param *r = &s.items[params_find(&s, "ranged")];

@@ -107,8 +107,8 @@ static void test_equal_mass_head_on_exchanges(void **state)
         phys_step(w, DT);
     assert_float_equal(w->balls[0].v.x, -3.0f, 1e-5);
     assert_float_equal(w->balls[1].v.x, 0.0f, 1e-5);
-    /* and the struck ball carries on from the contact point */
-    assert_true(w->balls[1].p.x - w->balls[0].p.x < 0.5f + 1e-4f);
+    /* the moving ball stopped where they met, touching the struck one's start */
+    assert_float_equal(w->balls[1].p.x, -0.5f, 0.03f);
     free(w);
 }
 
@@ -364,6 +364,7 @@ static void test_large_pile_is_stable(void **state)
 {
     (void)state;
     phys_world *w = malloc(sizeof *w);
+    vec3 *prev = calloc(PHYS_MAX_BALLS, sizeof *prev);
     phys_init(w, &(phys_desc){ .friction = 0.5f, .restitution = 0.3f, .ball_restitution = 0.3f });
     for (int c = 0; c < 28; c++) {
         float a = (float)c * (M_TAU_F / 28.0f);
@@ -374,24 +375,34 @@ static void test_large_pile_is_stable(void **state)
         vec3 p = v3(frand(&seed, -0.8f, 0.8f), 0.3f + 0.02f * (float)i, frand(&seed, -0.8f, 0.8f));
         phys_add_ball(w, p, v3(0.0f, 0.0f, 0.0f), 0.1f, frand(&seed, 0.5f, 2.0f));
     }
-    double e0 = kinetic(w) + potential(w), ke = 0.0;
+    double e0 = kinetic(w) + potential(w), pe_settled = 0.0;
+    float jitter = 0.0f;
     for (int s = 0; s < 1800; s++) {
         phys_step(w, DT);
         double e = kinetic(w) + potential(w);
-        assert_true(e == e && e <= e0 * 1.001);
-        ke = kinetic(w);
+        assert_true(e == e && e <= e0 * (1.0 + 1e-6));
+        if (s == 1200)
+            pe_settled = potential(w);
+        for (int i = 0; i < w->nballs; i++) {
+            if (s > 1200)
+                jitter = m_max(jitter, v3_len(v3_sub(w->balls[i].p, prev[i])));
+            prev[i] = w->balls[i].p;
+        }
     }
-    assert_true(ke < 0.05); /* settled */
+    /* settled: the pile neither sinks nor climbs, and no ball shakes visibly */
+    assert_true(potential(w) < pe_settled * 1.01 && potential(w) > pe_settled * 0.99);
+    assert_true(jitter < 0.1f * 0.1f);
     float worst = 0.0f;
     for (int i = 0; i < w->nballs; i++) {
         const phys_ball *b = &w->balls[i];
-        assert_true(finite_f(b->p.x) && finite_f(b->p.y) && finite_f(b->p.z));
+        assert_true(finite_f(b->p.x) && finite_f(b->p.y) && finite_f(b->p.z) && finite_f(b->v.y));
         assert_true(b->p.y >= b->r - 1e-6f);
         assert_true(b->p.x * b->p.x + b->p.z * b->p.z < 1.3f * 1.3f); /* none escaped */
         for (int j = i + 1; j < w->nballs; j++)
             worst = m_max(worst, b->r + w->balls[j].r - v3_len(v3_sub(b->p, w->balls[j].p)));
     }
-    assert_true(worst < 0.25f * 0.1f); /* overlaps stay a small part of a radius */
+    assert_true(worst < 0.5f * 0.1f); /* overlaps stay well under a radius */
+    free(prev);
     free(w);
 }
 

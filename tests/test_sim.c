@@ -102,12 +102,16 @@ static void test_seek_cost_is_bounded(void **state)
         sim_seek(s, target);
         assert_true(u.steps_run - before < k);
     }
-    /* playing forward frame by frame costs one step per frame */
+    /* playing forward frame by frame costs at most one step per frame (a recorded
+     * checkpoint is copied instead of stepping onto it) */
     sim_seek(s, 100);
     int before = u.steps_run;
-    for (int f = 101; f <= 300; f++)
+    for (int f = 101; f <= 300; f++) {
+        int b = u.steps_run;
         sim_seek(s, f);
-    assert_int_equal(u.steps_run - before, 200);
+        assert_true(u.steps_run - b == (f % k == 0 ? 0 : 1));
+    }
+    assert_int_equal(u.steps_run - before, 200 - 200 / k);
     /* a jump forward past recorded checkpoints starts from the latest one */
     sim_seek(s, 10);
     before = u.steps_run;
