@@ -34,19 +34,25 @@ static float sin_poly(float x)
                x2 * (-1.9840874e-4f + x2 * (2.7525562e-6f - x2 * 2.3889859e-8f)))));
 }
 
+/* x - 2pi k in [-pi, pi], with 2pi split in two (Cody-Waite) so large x keep their digits */
+static float reduce(float x)
+{
+    float k = m_floor(x * (1.0f / M_TAU_F) + 0.5f);
+    return (x - k * 6.28125f) - k * 1.9353071795864769e-3f;
+}
+
 float m_sin(float x)
 {
-    /* reduce to [-pi, pi], then fold into [-pi/2, pi/2] */
-    float k = m_floor(x * (1.0f / M_TAU_F) + 0.5f);
-    float r = (x - k * 6.28125f) - k * 1.9353071795864769e-3f; /* Cody-Waite split of 2pi */
-    if (r > 0.5f * M_PI_F)
+    float r = reduce(x);
+    if (r > 0.5f * M_PI_F) /* fold into [-pi/2, pi/2] */
         r = M_PI_F - r;
     else if (r < -0.5f * M_PI_F)
         r = -M_PI_F - r;
     return sin_poly(r);
 }
 
-float m_cos(float x) { return m_sin(x + 0.5f * M_PI_F); }
+/* cos r = sin(pi/2 - |r|): reducing first keeps x + pi/2 from rounding away digits */
+float m_cos(float x) { return sin_poly(0.5f * M_PI_F - m_abs(reduce(x))); }
 
 float m_tan(float x)
 {

@@ -72,17 +72,20 @@ void mesh_free(mesh_data *m)
 
 void mesh_compute_normals(mesh_data *m)
 {
+    /* sums go into normal2 first: a vertex that only touches degenerate triangles
+     * (a pole, a seam duplicate) keeps the normal it had */
     for (int i = 0; i < m->nv; i++)
-        m->v[i].normal = v3(0, 0, 0);
+        m->v[i].normal2 = v3(0, 0, 0);
     for (int i = 0; i + 2 < m->ni; i += 3) {
         mesh_vertex *a = &m->v[m->idx[i]], *b = &m->v[m->idx[i + 1]], *c = &m->v[m->idx[i + 2]];
         vec3 n = v3_cross(v3_sub(b->pos, a->pos), v3_sub(c->pos, a->pos)); /* length = 2 * area */
-        a->normal = v3_add(a->normal, n);
-        b->normal = v3_add(b->normal, n);
-        c->normal = v3_add(c->normal, n);
+        a->normal2 = v3_add(a->normal2, n);
+        b->normal2 = v3_add(b->normal2, n);
+        c->normal2 = v3_add(c->normal2, n);
     }
     for (int i = 0; i < m->nv; i++) {
-        m->v[i].normal = v3_norm(m->v[i].normal);
+        if (v3_len(m->v[i].normal2) > 1e-12f)
+            m->v[i].normal = v3_norm(m->v[i].normal2);
         m->v[i].normal2 = m->v[i].normal;
     }
 }
@@ -212,7 +215,7 @@ mesh_data mesh_torus(const mesh_desc *d)
         for (int j = 0; j <= sl; j++) {
             float u = (float)j / (float)sl, ph = u * M_TAU_F;
             vec3 dir = v3(m_sin(ph), 0, m_cos(ph));
-            vec3 n = v3_add(v3_scale(dir, m_cos(th)), v3(0, m_sin(th), 0));
+            vec3 n = v3_add(v3_scale(dir, m_cos(th)), v3(0, -m_sin(th), 0)); /* rows run downward, as on the sphere */
             vec3 p = v3_add(v3_scale(dir, R), v3_scale(n, r));
             mesh_add_vertex(&m, vert(p, n, u, v));
         }
