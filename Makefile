@@ -7,19 +7,24 @@ OPT     ?= -O2
 WERROR  ?= $(if $(CI),-Werror,)
 CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
            -fno-math-errno -D_POSIX_C_SOURCE=200809L -Iengine -Ieditor -I. -MMD -MP
+CXXFLAGS += -std=c++11 $(OPT) -g -Wall -Wextra $(WERROR) -Iengine -Ieditor -MMD -MP
 LDLIBS  += -lEGL -lOpenGL -linih -lm
+# the editor window: GLFW and Dear ImGui (pkg-config runs at link time, after deps.sh)
+UI_LIBS  = $(shell pkg-config --libs imgui glfw3) -lstdc++
+UI_CFLAGS = $(shell pkg-config --cflags imgui glfw3)
 
 ifeq ($(SAN),1)
 CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+CXXFLAGS += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 LDFLAGS += -fsanitize=address,undefined
 endif
 
 ENGINE_SRC := $(wildcard engine/*.c)
 SCENE_SRC  := $(wildcard scenes/*.c)
-EDITOR_SRC := $(filter-out editor/main.c,$(wildcard editor/*.c))
+EDITOR_SRC := $(filter-out editor/main.c,$(wildcard editor/*.c)) $(wildcard editor/*.cpp)
 TEST_SRC   := $(wildcard tests/test_*.c)
 
-LIB_OBJ  := $(patsubst %.c,$(BUILD)/%.o,$(ENGINE_SRC) $(SCENE_SRC) $(EDITOR_SRC))
+LIB_OBJ  := $(patsubst %.cpp,$(BUILD)/%.o,$(patsubst %.c,$(BUILD)/%.o,$(ENGINE_SRC) $(SCENE_SRC) $(EDITOR_SRC)))
 LIB      := $(BUILD)/libhotloop.a
 HOTLOOP  := $(BUILD)/hotloop
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
@@ -36,18 +41,22 @@ $(BUILD)/%.o: %.c | $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
+$(BUILD)/%.o: %.cpp | $(DEPS_OK)
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS) $(UI_CFLAGS) -c $< -o $@
+
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	$(AR) rcs $@ $^
 
 $(HOTLOOP): $(BUILD)/editor/main.o $(LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)
 
-$(BUILD)/bench/bench: $(BUILD)/bench/bench.o $(LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+$(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS) -lcmocka
 
 # Until the editor window exists, `make run` renders a contact sheet of the demo.
 run: all

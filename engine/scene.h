@@ -20,6 +20,7 @@ typedef struct scene_def {
     int (*init)(scene_ctx *c);             /* meshes, programs, parameter handles; 0 = ok */
     void (*draw)(scene_ctx *c, float t);   /* t: seconds since the scene started */
     void (*release)(scene_ctx *c);         /* GPU objects, allocations (programs are freed for it) */
+    void (*changed)(scene_ctx *c);         /* optional: parameters were reloaded (drop cached simulation) */
 } scene_def;
 
 struct scene_ctx {

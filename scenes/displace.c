@@ -5,6 +5,14 @@
 
 #define ROD_MAX 40
 #define GROW_DT (1.0f / 30.0f) /* step of the rod growth re-simulation */
+#define FOVY 45.0f
+#define TAN_HALF_FOVY 0.41421356f
+/* While a typical sphere (ball_radius at the camera distance) is smaller than this part of
+ * the screen height, every sphere takes the coarse mesh. One choice per frame from the
+ * camera distance, not per sphere, so no sphere pops while the structure turns; angular,
+ * so every resolution switches at the same moment (with these tracks at about 18.5 s, just
+ * after the normals turn smooth, where the switch does not show). */
+#define LOD_SIZE 0.068f
 
 /* every parameter the C code reads; the rest bind to shader uniforms by name */
 #define DISPLACE_PARAMS(X) \
@@ -13,7 +21,8 @@
     X(P_ROD_COLOR, "rod_color") X(P_ROD_SPEC, "rod_spec") X(P_ROD_SHININESS, "rod_shininess") \
     X(P_SWING, "swing") X(P_SWING_PERIOD, "swing_period") X(P_SWAY, "sway") X(P_SPIN, "spin") \
     X(P_CAM_DIST, "cam_dist") X(P_CAM_HEIGHT, "cam_height") X(P_CAM_ORBIT, "cam_orbit") \
-    X(P_CAM_ANGLE, "cam_angle") X(P_CAM_TARGET, "cam_target") X(P_BG_BOTTOM, "bg_bottom")
+    X(P_CAM_ANGLE, "cam_angle") X(P_CAM_TARGET, "cam_target") X(P_BG_BOTTOM, "bg_bottom") \
+    X(P_DISSOLVE, "dissolve")
 
 typedef enum displace_param {
 #define DP_ENUM(e, s) e,
@@ -29,7 +38,7 @@ static const char *const param_names[P_COUNT] = {
 };
 
 typedef struct displace_state {
-    gpu_mesh ball, rod;
+    gpu_mesh ball, ball_lo, rod; /* ball_lo: for spheres small on screen, same look at a third of the work */
     program *smooth, *faceted, *lit, *bg;
     int h[P_COUNT];
     vec3 dir[ROD_MAX];     /* rest direction of each rod */
@@ -114,6 +123,9 @@ static int init(scene_ctx *c)
     mesh_data m = mesh_sphere(&(mesh_desc){ .slices = 64, .stacks = 48 });
     s->ball = mesh_upload(&m);
     mesh_free(&m);
+    m = mesh_sphere(&(mesh_desc){ .slices = 32, .stacks = 24 });
+    s->ball_lo = mesh_upload(&m);
+    mesh_free(&m);
     /* open ends: the base sits in the hub, the tip in its sphere */
     m = mesh_cylinder(&(mesh_desc){ .slices = 20, .radius = 1, .radius2 = 1, .height = 1 });
     s->rod = mesh_upload(&m);
@@ -126,12 +138,12 @@ static int init(scene_ctx *c)
     return s->smooth && s->faceted && s->lit && s->bg ? 0 : -1;
 }
 
-static void draw_ball(scene_ctx *c, const displace_state *s, mat4 model, unsigned seed)
+static void draw_ball(scene_ctx *c, const gpu_mesh *mesh, mat4 model, unsigned seed)
 {
     scene_model(c, model);
     scene_u3f(c, "u_seed", v3(scene_hash(seed, 11) * 61.0f, scene_hash(seed, 12) * 61.0f,
                               scene_hash(seed, 13) * 61.0f));
-    mesh_draw(&s->ball);
+    mesh_draw(mesh);
 }
 
 static void draw(scene_ctx *c, float t)
@@ -147,7 +159,7 @@ static void draw(scene_ctx *c, float t)
     float elev = scene_f(c, h[P_CAM_HEIGHT]);
     vec3 eye = v3_scale(v3_norm(v3(m_sin(az), elev, m_cos(az))), dist);
     vec3 target = v3(0, scene_f(c, h[P_CAM_TARGET]), 0);
-    scene_camera(c, v3_add(eye, target), target, v3(0, 1, 0), 45, 0.1f, 100);
+    scene_camera(c, v3_add(eye, target), target, v3(0, 1, 0), FOVY, 0.1f, 100);
 
     gl.Disable(GL_DEPTH_TEST);
     scene_use(c, s->bg);
@@ -195,18 +207,23 @@ static void draw(scene_ctx *c, float t)
     }
 
     scene_use(c, scene_f(c, h[P_FACETED]) > 0.5f ? s->faceted : s->smooth);
+    if (scene_f(c, h[P_DISSOLVE]) > 0.0f)
+        gl.Disable(GL_CULL_FACE); /* the holes show the inside, lit from its own side */
     float hub = scene_f(c, h[P_HUB]) * scene_f(c, h[P_HUB_RADIUS]);
     if (hub > 0.0f)
-        draw_ball(c, s, m4_mul(world, m4_scale(v3(hub, hub, hub))), 1000);
+        draw_ball(c, &s->ball, m4_mul(world, m4_scale(v3(hub, hub, hub))), 1000);
+    float size = radius * 0.5f / (m_max(dist, 0.01f) * TAN_HALF_FOVY);
+    const gpu_mesh *mesh = size < LOD_SIZE ? &s->ball_lo : &s->ball;
     for (int k = 0; k < n; k++)
-        draw_ball(c, s, balls[k], (unsigned)live[k]);
+        draw_ball(c, mesh, balls[k], (unsigned)live[k]);
 }
 
 static void release(scene_ctx *c)
 {
     displace_state *s = c->state;
     mesh_release(&s->ball);
+    mesh_release(&s->ball_lo);
     mesh_release(&s->rod);
 }
 
-const scene_def scene_displace = { "displace", sizeof(displace_state), init, draw, release };
+const scene_def scene_displace = { .name = "displace", .state_size = sizeof(displace_state), .init = init, .draw = draw, .release = release };

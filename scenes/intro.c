@@ -6,7 +6,7 @@
 
 #define INTRO_TREES 6          /* most trees */
 #define INTRO_LEVELS 6         /* most branching levels */
-#define INTRO_BRANCHES 640     /* branch budget for all trees together */
+#define INTRO_BRANCHES 640     /* branch budget for all trees; past it the last level thins out */
 #define INTRO_SPARKS 600       /* point sprites uploaded; spark_count draws a prefix */
 #define INTRO_BATCH 48         /* instances per draw: 48 mat4 fit GL 3.3's minimum uniform space */
 #define INTRO_TAPER 0.7f       /* top radius of a branch over its bottom radius */
@@ -15,6 +15,8 @@
 static const char *const intro_words[INTRO_WORDS] = {
     "HOTLOOP", "PRESENTS", "LUMEN", "PROCEDURAL", "128 KB", "2011 / 2026",
 };
+static const float intro_word_scale[INTRO_WORDS] = { 1.0f, 0.75f, 1.6f, 1.0f, 1.0f, 0.8f };
+#define INTRO_TITLE 2 /* the demo's name: text_front puts it in front of the camera */
 
 typedef struct intro_branch {
     int parent, level, tree, tip;  /* tip: on the last level, carries leaves */
@@ -23,6 +25,8 @@ typedef struct intro_branch {
     float len, rad;                /* full-grown size */
     float jitter, phase;           /* growth delay and sway phase, from scene_hash */
 } intro_branch;
+
+enum { B_BRANCH, B_JOINT, B_COLLAR, B_LEAF, B_BLOSSOM, B_COUNT };
 
 /* a run of instances of one mesh, drawn with one call; each instance's colour rides in
  * the unused bottom row of its model matrix (intro_obj.vert takes it out again) */
@@ -37,19 +41,19 @@ typedef struct intro_batch {
 enum { P_GROWTH, P_LEAVES, P_TEXT, P_SPARKS, P_DISK, P_TREE_COUNT, P_TREE_DEPTH, P_TREE_SEED, P_TREE_RING,
        P_TREE_HEIGHT, P_TREE_RADIUS, P_TREE_SPREAD, P_TREE_FORK, P_TREE_SPIN, P_SWAY_AMP, P_SWAY_SPEED,
        P_BARK_A, P_BARK_B, P_TIP_COLOR, P_LEAF_A, P_LEAF_B, P_LEAF_SIZE, P_LEAF_GLOW, P_DISK_RADIUS,
-       P_RIM_COLOR, P_TEXT_RADIUS, P_TEXT_HEIGHT, P_TEXT_SIZE, P_TEXT_SPIN, P_TEXT_COLOR, P_TEXT_GLOW,
-       P_SPARK_COUNT, P_CAM_HEIGHT, P_CAM_DIST, P_CAM_TARGET, P_CAM_DRIFT, P_CAM_FOV, P_AO, P_COUNT };
+       P_RIM_COLOR, P_TEXT_RADIUS, P_TEXT_HEIGHT, P_TEXT_SIZE, P_TEXT_SPIN, P_TEXT_FRONT, P_TEXT_COLOR,
+       P_TEXT_GLOW, P_SPARK_COUNT, P_CAM_HEIGHT, P_CAM_DIST, P_CAM_TARGET, P_CAM_DRIFT, P_CAM_FOV, P_AO, P_COUNT };
 
 static const char *const intro_param_names[P_COUNT] = {
     "growth", "leaves", "text", "sparks", "disk", "tree_count", "tree_depth", "tree_seed", "tree_ring",
     "tree_height", "tree_radius", "tree_spread", "tree_fork", "tree_spin", "sway_amp", "sway_speed",
     "bark_a", "bark_b", "tip_color", "leaf_a", "leaf_b", "leaf_size", "leaf_glow", "disk_radius",
-    "rim_color", "text_radius", "text_height", "text_size", "text_spin", "text_color", "text_glow",
+    "rim_color", "text_radius", "text_height", "text_size", "text_spin", "text_front", "text_color", "text_glow",
     "spark_count", "cam_height", "cam_dist", "cam_target", "cam_drift", "cam_fov", "ground_ao",
 };
 
 typedef struct intro_state {
-    gpu_mesh cyl, sphere, cone, leaf, disk, rim, sparks;
+    gpu_mesh cyl, sphere, knob, cone, leaf, disk, rim, sparks;
     gpu_mesh words[INTRO_WORDS];
     float word_width[INTRO_WORDS];   /* at cap height 1 */
     program *obj, *ground, *bg, *spark;
@@ -61,17 +65,15 @@ typedef struct intro_state {
     float cur_len[INTRO_BRANCHES];
     vec3 tree_base[INTRO_TREES];
     float tree_size[INTRO_TREES];
-    intro_batch batch[5];
+    intro_batch batch[B_COUNT];
 } intro_state;
-
-enum { B_BRANCH, B_JOINT, B_COLLAR, B_LEAF, B_BLOSSOM, B_COUNT };
 
 static float ease(float x)
 {
     return m_smoothstep(0.0f, 1.0f, x);
 }
 
-static void batch_flush(scene_ctx *c, intro_state *s, intro_batch *b)
+static void batch_flush(intro_state *s, intro_batch *b)
 {
     if (b->n == 0)
         return;
@@ -83,17 +85,16 @@ static void batch_flush(scene_ctx *c, intro_state *s, intro_batch *b)
     if (b->two_sided)
         gl.Enable(GL_CULL_FACE);
     b->n = 0;
-    (void)c;
 }
 
-static void batch_add(scene_ctx *c, intro_state *s, intro_batch *b, mat4 m, vec3 color)
+static void batch_add(intro_state *s, intro_batch *b, mat4 m, vec3 color)
 {
     m.m[3] = color.x;
     m.m[7] = color.y;
     m.m[11] = color.z;
     b->m[b->n++] = m;
     if (b->n == INTRO_BATCH)
-        batch_flush(c, s, b);
+        batch_flush(s, b);
 }
 
 /* a single instance outside the batches (a word, the plinth) */
@@ -172,6 +173,8 @@ static void draw_trees(scene_ctx *c, intro_state *s, float t)
     vec3 tipc = scene_v3(c, s->p[P_TIP_COLOR]);
     vec3 leaf_a = scene_v3(c, s->p[P_LEAF_A]), leaf_b = scene_v3(c, s->p[P_LEAF_B]);
     vec3 X = v3(1, 0, 0), Y = v3(0, 1, 0), Z = v3(0, 0, 1);
+    s->batch[B_LEAF].glow = scene_f(c, s->p[P_LEAF_GLOW]);
+    s->batch[B_BLOSSOM].glow = 2.0f * s->batch[B_LEAF].glow;
 
     for (int i = 0; i < n; i++) {
         const intro_branch *b = &s->br[i];
@@ -197,14 +200,14 @@ static void draw_trees(scene_ctx *c, intro_state *s, float t)
         vec3 bark = v3_lerp(bark_a, bark_b, h);
         vec3 col = v3_lerp(bark, tipc, (float)b->level / (float)(depth > 1 ? depth - 1 : 1) * 0.8f);
         float r = b->rad * m_mix(0.45f, 1.0f, g);
-        batch_add(c, s, &s->batch[B_BRANCH], scaled(base, v3(r, b->len * g, r)), col);
+        batch_add(s, &s->batch[B_BRANCH], scaled(base, v3(r, b->len * g, r)), col);
         /* a knuckle where it leaves its parent, a flared root collar for a trunk */
         if (b->parent >= 0) {
             float j = r * 1.12f * m_min(1.0f, g * 4.0f);
-            batch_add(c, s, &s->batch[B_JOINT], scaled(base, v3(j, j, j)), v3_lerp(col, tipc, 0.25f));
+            batch_add(s, &s->batch[B_JOINT], scaled(base, v3(j, j, j)), v3_lerp(col, tipc, 0.25f));
         } else {
             float cr = b->rad * 2.2f * g;
-            batch_add(c, s, &s->batch[B_COLLAR], scaled(base, v3(cr, cr * 0.9f, cr)), bark);
+            batch_add(s, &s->batch[B_COLLAR], scaled(base, v3(cr, cr * 0.9f, cr)), bark);
         }
         if (!b->tip || leaves <= 0.0f)
             continue;
@@ -215,7 +218,7 @@ static void draw_trees(scene_ctx *c, intro_state *s, float t)
         float open = ease(m_clamp(leaves * 1.6f - scene_hash(salt, 22) * 0.6f, 0.0f, 1.0f));
         float bs = leaf_size * 0.55f * open;
         if (bs > 0.0f)
-            batch_add(c, s, &s->batch[B_BLOSSOM], scaled(tip, v3(bs, bs * 0.85f, bs)), lc);
+            batch_add(s, &s->batch[B_BLOSSOM], scaled(tip, v3(bs, bs * 0.85f, bs)), lc);
         for (int k = 0; k < 3; k++) {
             float o = ease(m_clamp(leaves * 1.6f - scene_hash(salt + (unsigned)k, 23) * 0.6f, 0.0f, 1.0f));
             if (o <= 0.0f)
@@ -227,11 +230,11 @@ static void draw_trees(scene_ctx *c, intro_state *s, float t)
             l = m4_mul(l, m4_translate(v3(0, leaf_size * 0.8f * o, 0)));
             float ls = leaf_size * o;
             vec3 kc = v3_lerp(lc, tipc, 0.3f * scene_hash(salt + (unsigned)k, 26));
-            batch_add(c, s, &s->batch[B_LEAF], scaled(l, v3(ls * 0.55f, ls, ls)), kc);
+            batch_add(s, &s->batch[B_LEAF], scaled(l, v3(ls * 0.55f, ls, ls)), kc);
         }
     }
     for (int b = 0; b < B_COUNT; b++)
-        batch_flush(c, s, &s->batch[b]);
+        batch_flush(s, &s->batch[b]);
 }
 
 static void draw_text(scene_ctx *c, intro_state *s, float t)
@@ -240,22 +243,29 @@ static void draw_text(scene_ctx *c, intro_state *s, float t)
     float R = scene_f(c, s->p[P_TEXT_RADIUS]), size = scene_f(c, s->p[P_TEXT_SIZE]);
     float y0 = scene_f(c, s->p[P_TEXT_HEIGHT]), spin = scene_f(c, s->p[P_TEXT_SPIN]) * t;
     vec3 col = scene_v3(c, s->p[P_TEXT_COLOR]);
-    float total = 0.0f;
-    for (int w = 0; w < INTRO_WORDS; w++)
-        total += s->word_width[w] * size;
+    float total = 0.0f, title = 0.0f;
+    for (int w = 0; w < INTRO_WORDS; w++) {
+        if (w == INTRO_TITLE)
+            title = total + s->word_width[w] * size * intro_word_scale[w] * 0.5f;
+        total += s->word_width[w] * size * intro_word_scale[w];
+    }
     float gap = (M_TAU_F * R - total) / (float)INTRO_WORDS, along = 0.0f;
+    title += gap * (float)INTRO_TITLE;
+    /* the ring turns so that the title faces the camera at text_front */
+    spin -= scene_f(c, s->p[P_TEXT_SPIN]) * scene_f(c, s->p[P_TEXT_FRONT]) - title / R;
     float glow = scene_f(c, s->p[P_TEXT_GLOW]);
     for (int w = 0; w < INTRO_WORDS; w++) {
-        float wlen = s->word_width[w] * size;
+        float ws = size * intro_word_scale[w], wlen = s->word_width[w] * ws;
         float ang = (along + wlen * 0.5f) / R - spin;
         along += wlen + gap;
         float e = ease(m_clamp(text - (float)w, 0.0f, 1.0f));
         if (e <= 0.0f)
             continue;
-        /* each word rises out of the floor and unfolds to full height */
-        mat4 m = m4_mul(m4_rotate(v3(0, 1, 0), ang), m4_translate(v3(0, y0 - (1.0f - e) * size * 1.5f, 0)));
-        m = m4_mul(m, m4_scale(v3(size, size * e, size)));
-        gl.Uniform1f(s->obj_arc, R / size);
+        /* each word unfolds upward from its baseline, overshooting a little */
+        float up = e * (1.0f + 0.25f * m_sin(e * M_PI_F));
+        mat4 m = m4_mul(m4_rotate(v3(0, 1, 0), ang), m4_translate(v3(0, y0, 0)));
+        m = m4_mul(m, m4_scale(v3(ws, ws * up, ws)));
+        gl.Uniform1f(s->obj_arc, R / ws);
         draw_one(s, &s->words[w], m, col, glow);
     }
     gl.Uniform1f(s->obj_arc, 0.0f);
@@ -366,7 +376,8 @@ static int init(scene_ctx *c)
     s->ground_trees = gl.GetUniformLocation(s->ground->id, "u_trees");
 
     s->cyl = upload_free(mesh_cylinder(&(mesh_desc){ .slices = 14, .radius = 1, .radius2 = INTRO_TAPER }));
-    s->sphere = upload_free(mesh_sphere(&(mesh_desc){ .slices = 16, .stacks = 10 }));
+    s->sphere = upload_free(mesh_sphere(&(mesh_desc){ .slices = 12, .stacks = 7 }));
+    s->knob = upload_free(mesh_sphere(&(mesh_desc){ .slices = 8, .stacks = 5 })); /* joints are small on screen */
     s->cone = upload_free(mesh_cone(&(mesh_desc){ .slices = 16 }));
     s->leaf = upload_free(mesh_disk(&(mesh_desc){ .slices = 12 }));
     s->disk = upload_free(mesh_disk(&(mesh_desc){ .slices = 128 }));
@@ -374,10 +385,10 @@ static int init(scene_ctx *c)
     for (int w = 0; w < INTRO_WORDS; w++)
         s->words[w] = word_mesh(intro_words[w], &s->word_width[w]);
     s->batch[B_BRANCH] = (intro_batch){ .mesh = &s->cyl };
-    s->batch[B_JOINT] = (intro_batch){ .mesh = &s->sphere };
+    s->batch[B_JOINT] = (intro_batch){ .mesh = &s->knob };
     s->batch[B_COLLAR] = (intro_batch){ .mesh = &s->cone };
-    s->batch[B_LEAF] = (intro_batch){ .mesh = &s->leaf, .two_sided = 1, .glow = 0.15f };
-    s->batch[B_BLOSSOM] = (intro_batch){ .mesh = &s->sphere, .glow = 0.35f };
+    s->batch[B_LEAF] = (intro_batch){ .mesh = &s->leaf, .two_sided = 1 };
+    s->batch[B_BLOSSOM] = (intro_batch){ .mesh = &s->sphere };
 
     /* sparks: pos, normal = (phase, twinkle rate, colour mix), uv = (size, threshold) */
     mesh_data m = { 0 };
@@ -399,11 +410,12 @@ static int init(scene_ctx *c)
 static void release(scene_ctx *c)
 {
     intro_state *s = c->state;
-    gpu_mesh *all[] = { &s->cyl, &s->sphere, &s->cone, &s->leaf, &s->disk, &s->rim, &s->sparks };
+    gpu_mesh *all[] = { &s->cyl, &s->sphere, &s->knob, &s->cone, &s->leaf, &s->disk, &s->rim, &s->sparks };
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
         mesh_release(all[i]);
     for (int w = 0; w < INTRO_WORDS; w++)
         mesh_release(&s->words[w]);
 }
 
-const scene_def scene_intro = { "intro", sizeof(intro_state), init, draw, release };
+const scene_def scene_intro = { .name = "intro", .state_size = sizeof(intro_state), .init = init, .draw = draw,
+                                .release = release };

@@ -23,7 +23,8 @@ enum {
     P_GROW, P_GROW_STAGGER, P_CYL_COUNT, P_CYL_RING, P_CYL_H_MIN, P_CYL_H_MAX, P_CYL_RADIUS, P_CAP_RADIUS,
     P_EMIT_RATE, P_MAX_BALLS, P_BALL_RADIUS, P_BALL_SIZE_VAR, P_SPEED_H, P_SPEED_V, P_SPEED_V_LOW,
     P_GRAVITY, P_RESTITUTION, P_BALL_RESTITUTION, P_FRICTION,
-    P_BALL_SAT, P_BALL_VAL, P_CYL_COLOR, P_CAP_COLOR, P_CAP_ALPHA, P_LIGHT_POS, P_FOG_COLOR, P_FLOOR_RADIUS,
+    P_BALL_SAT, P_BALL_VAL, P_BALL_LOD_DIST, P_CYL_COLOR, P_CAP_COLOR, P_CAP_ALPHA,
+    P_LIGHT_POS, P_FOG_COLOR, P_FLOOR_RADIUS,
     P_COUNT
 };
 
@@ -32,21 +33,30 @@ static const char *const param_names[P_COUNT] = {
     "grow", "grow_stagger", "cyl_count", "cyl_ring", "cyl_h_min", "cyl_h_max", "cyl_radius", "cap_radius",
     "emit_rate", "max_balls", "ball_radius", "ball_size_var", "speed_h", "speed_v", "speed_v_low",
     "gravity", "restitution", "ball_restitution", "friction",
-    "ball_sat", "ball_val", "cyl_color", "cap_color", "cap_alpha", "light_pos", "fog_color", "floor_radius",
+    "ball_sat", "ball_val", "ball_lod_dist", "cyl_color", "cap_color", "cap_alpha",
+    "light_pos", "fog_color", "floor_radius",
 };
+
+/* one level of detail of the balls, filled into batches of BATCH instances */
+typedef struct ball_batch {
+    float pos[BATCH * 4], col[BATCH * 4];
+    int n;
+    const gpu_mesh *mesh;
+} ball_batch;
 
 typedef struct physics_state {
     int h[P_COUNT];
     sim *sim;
-    gpu_mesh ball, cyl, cap, floor;
-    program *lit, *balls, *glass, *floorp;
-    GLint loc_ball, loc_ball_col;
+    gpu_mesh ball, ball_mid, ball_lo, cyl, cap, floor;
+    ball_batch near, far;   /* scratch for draw_balls */
+    program *lit, *balls, *glass, *floorp, *mask;
+    GLint loc_ball, loc_ball_col;   /* of the balls program in use this frame */
 } physics_state;
 
 /* a cylinder's place and full size, from the layout parameters (constant in time) */
 typedef struct cyl_layout {
     vec3 base;
-    float r, h, cap_r, hue;
+    float r, h, cap_r;
 } cyl_layout;
 
 static int cyl_count(const scene_ctx *c, const physics_state *s)
@@ -65,7 +75,6 @@ static cyl_layout layout_of(const scene_ctx *c, const physics_state *s, int i, i
     l.h = hmin + (hmax - hmin) * m_fract((float)i * 0.618034f + 0.31f); /* heights shuffled around the ring */
     l.r = scene_f_at(c, s->h[P_CYL_RADIUS], 0.0f);
     l.cap_r = scene_f_at(c, s->h[P_CAP_RADIUS], 0.0f);
-    l.hue = m_fract((float)i / (float)n + 0.55f);
     return l;
 }
 
@@ -120,7 +129,7 @@ static void emit(const scene_ctx *c, const physics_state *s, world_state *ws, co
                (0.85f + 0.15f * m_cos(fk * 0.71f));
     vec3 p = v3_add(l->base, v3(0.0f, l->h + l->cap_r + r + 0.01f, 0.0f));
     vec3 v = v3(m_cos(a) * sh, sv, m_sin(a) * sh);
-    int slot = phys_add_ball(&ws->w, p, v, r, r * r * r / 0.003f);
+    int slot = phys_add_ball(&ws->w, p, v, r, r * r * r / 0.003f); /* mass goes with volume, ~1 at r = 0.144 */
     if (slot < 0)
         return;
     ws->born[slot] = step;
@@ -173,13 +182,19 @@ static int init(scene_ctx *c)
     mesh_data m = mesh_sphere(&(mesh_desc){ .slices = 20, .stacks = 12 });
     s->ball = mesh_upload(&m);
     mesh_free(&m);
-    m = mesh_sphere(&(mesh_desc){ .slices = 32, .stacks = 16 });
+    m = mesh_sphere(&(mesh_desc){ .slices = 14, .stacks = 8 }); /* far from the eye */
+    s->ball_mid = mesh_upload(&m);
+    mesh_free(&m);
+    m = mesh_sphere(&(mesh_desc){ .slices = 10, .stacks = 6 }); /* reflections: dimmed, behind the tint */
+    s->ball_lo = mesh_upload(&m);
+    mesh_free(&m);
+    m = mesh_sphere(&(mesh_desc){ .slices = 24, .stacks = 12 });
     s->cap = mesh_upload(&m);
     mesh_free(&m);
     m = mesh_cylinder(&(mesh_desc){ .slices = 32, .stacks = 1, .radius = 1.0f, .radius2 = 1.0f, .caps = 1 });
     s->cyl = mesh_upload(&m);
     mesh_free(&m);
-    m = mesh_disk(&(mesh_desc){ .slices = 96, .radius = 1.0f });
+    m = mesh_plane(&(mesh_desc){ .slices = 64, .stacks = 64, .radius = 1.0f });
     s->floor = mesh_upload(&m);
     mesh_free(&m);
 
@@ -187,10 +202,9 @@ static int init(scene_ctx *c)
     s->balls = scene_program(c, "physics_ball.vert", NULL, "physics_ball.frag");
     s->glass = scene_program(c, "lit.vert", NULL, "physics_glass.frag");
     s->floorp = scene_program(c, "physics_floor.vert", NULL, "physics_floor.frag");
-    if (!s->lit || !s->balls || !s->glass || !s->floorp)
+    s->mask = scene_program(c, "physics_floor.vert", NULL, "physics_mask.frag");
+    if (!s->lit || !s->balls || !s->glass || !s->floorp || !s->mask)
         return -1;
-    s->loc_ball = gl.GetUniformLocation(s->balls->id, "u_ball");
-    s->loc_ball_col = gl.GetUniformLocation(s->balls->id, "u_ball_col");
 
     s->sim = sim_create(&(sim_desc){
         .state_size = sizeof(world_state),
@@ -245,39 +259,78 @@ static void draw_cylinders(scene_ctx *c, const pass *p)
     scene_u3f(c, "u_emissive", v3(0, 0, 0));
 }
 
+static void flush(const physics_state *s, ball_batch *bb)
+{
+    if (bb->n == 0)
+        return;
+    gl.Uniform4fv(s->loc_ball, bb->n, bb->pos);
+    gl.Uniform4fv(s->loc_ball_col, bb->n, bb->col);
+    mesh_draw_instanced(bb->mesh, bb->n);
+    bb->n = 0;
+}
+
+static void push(const physics_state *s, ball_batch *bb, vec3 p, float r, vec3 rgb)
+{
+    float *q = bb->pos + bb->n * 4, *k = bb->col + bb->n * 4;
+    q[0] = p.x, q[1] = p.y, q[2] = p.z, q[3] = r;
+    k[0] = rgb.x, k[1] = rgb.y, k[2] = rgb.z, k[3] = 1.0f;
+    if (++bb->n == BATCH)
+        flush(s, bb);
+}
+
+/* the six planes of the view frustum (Gribb-Hartmann), normalised, inside >= 0 */
+static void frustum(const scene_ctx *c, vec4 out[6])
+{
+    mat4 m = m4_mul(c->proj, c->view);
+    for (int k = 0; k < 6; k++) {
+        int row = k / 2;
+        float sg = k % 2 ? -1.0f : 1.0f;
+        vec4 pl = { m.m[3] + sg * m.m[row], m.m[7] + sg * m.m[4 + row], m.m[11] + sg * m.m[8 + row],
+                    m.m[15] + sg * m.m[12 + row] };
+        float l = m_sqrt(pl.x * pl.x + pl.y * pl.y + pl.z * pl.z);
+        out[k] = (vec4){ pl.x / l, pl.y / l, pl.z / l, pl.w / l };
+    }
+}
+
+/* Balls out of view are skipped; the far ones and all reflected ones get the coarse
+ * mesh: the frame is bound by triangle count on a software rasteriser. */
 static void draw_balls(scene_ctx *c, const pass *p)
 {
     physics_state *s = c->state;
     const world_state *ws = p->ws;
-    float pos[BATCH * 4], col[BATCH * 4];
+    ball_batch *near = &s->near, *far = &s->far;
+    vec4 fr[6];
+    frustum(c, fr);
     float sat = scene_f(c, s->h[P_BALL_SAT]), val = scene_f(c, s->h[P_BALL_VAL]);
-    int now = sim_step_of_time(s->sim, p->t), n = 0;
+    float lod2 = scene_f(c, s->h[P_BALL_LOD_DIST]);
+    lod2 *= lod2;
+    int now = sim_step_of_time(s->sim, p->t);
+    near->n = far->n = 0;
+    near->mesh = p->reflected ? &s->ball_lo : &s->ball;
+    far->mesh = p->reflected ? &s->ball_lo : &s->ball_mid;
     use(c, p, s->balls);
+    s->loc_ball = gl.GetUniformLocation(s->balls->id, "u_ball"); /* the id changes when the shader is rebuilt */
+    s->loc_ball_col = gl.GetUniformLocation(s->balls->id, "u_ball_col");
     scene_model(c, p->mirror);
-    for (int i = 0; i <= ws->w.nballs; i++) {
-        if (i < ws->w.nballs && ws->w.balls[i].alive) {
-            const phys_ball *b = &ws->w.balls[i];
-            /* a new ball swells out of its cap over a fifth of a second */
-            float age = (float)(now - ws->born[i]) * SIM_DT;
-            float grow = m_smoothstep(0.0f, 0.2f, age);
-            vec3 rgb = hsv((float)i * 0.618034f, sat, val);
-            pos[n * 4 + 0] = b->p.x;
-            pos[n * 4 + 1] = b->p.y;
-            pos[n * 4 + 2] = b->p.z;
-            pos[n * 4 + 3] = b->r * (0.3f + 0.7f * grow);
-            col[n * 4 + 0] = rgb.x;
-            col[n * 4 + 1] = rgb.y;
-            col[n * 4 + 2] = rgb.z;
-            col[n * 4 + 3] = 1.0f;
-            n++;
-        }
-        if (n == BATCH || (i == ws->w.nballs && n > 0)) {
-            gl.Uniform4fv(s->loc_ball, n, pos);
-            gl.Uniform4fv(s->loc_ball_col, n, col);
-            mesh_draw_instanced(&s->ball, n);
-            n = 0;
-        }
+    for (int i = 0; i < ws->w.nballs; i++) {
+        const phys_ball *b = &ws->w.balls[i];
+        if (!b->alive)
+            continue;
+        vec3 at = m4_point(p->mirror, b->p);
+        int seen = 1;
+        for (int k = 0; k < 6 && seen; k++)
+            seen = fr[k].x * at.x + fr[k].y * at.y + fr[k].z * at.z + fr[k].w > -b->r;
+        if (!seen)
+            continue;
+        /* a new ball swells out of its cap over a fifth of a second */
+        float age = (float)(now - ws->born[i]) * SIM_DT;
+        float r = b->r * (0.3f + 0.7f * m_smoothstep(0.0f, 0.2f, age));
+        vec3 rgb = hsv((float)i * 0.618034f, sat, val);
+        vec3 d = v3_sub(at, c->eye);
+        push(s, v3_dot(d, d) < lod2 ? near : far, b->p, r, rgb);
     }
+    flush(s, near);
+    flush(s, far);
 }
 
 /* translucent caps, far to near, each back faces then front faces; depth is not written */
@@ -309,7 +362,7 @@ static void draw_caps(scene_ctx *c, const pass *p)
     use(c, p, s->glass);
     scene_u1f(c, "u_alpha", scene_f(c, s->h[P_CAP_ALPHA]));
     gl.Enable(GL_BLEND);
-    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE); /* the frame stays opaque */
     gl.DepthMask(GL_FALSE);
     for (int k = 0; k < n; k++) {
         const phys_cyl *pc = &w->cyls[order[k]];
@@ -317,9 +370,11 @@ static void draw_caps(scene_ctx *c, const pass *p)
         scene_u3f(c, "u_color", v3_mul(cap_col, tint));
         vec3 centre = v3(pc->base.x, pc->base.y + pc->h, pc->base.z);
         scene_model(c, placed(p, m4_mul(m4_translate(centre), m4_scale(v3(pc->cap_r, pc->cap_r, pc->cap_r)))));
-        gl.CullFace(GL_FRONT);
-        mesh_draw(&s->cap);
-        gl.CullFace(GL_BACK);
+        if (!p->reflected) { /* the inside shows through the glass; in the reflection it is not missed */
+            gl.CullFace(GL_FRONT);
+            mesh_draw(&s->cap);
+            gl.CullFace(GL_BACK);
+        }
         mesh_draw(&s->cap);
     }
     gl.DepthMask(GL_TRUE);
@@ -333,11 +388,11 @@ static void draw_world(scene_ctx *c, const pass *p)
     draw_caps(c, p);
 }
 
-static void draw_floor(scene_ctx *c)
+static void draw_floor(scene_ctx *c, const program *prog)
 {
     physics_state *s = c->state;
     float fr = scene_f(c, s->h[P_FLOOR_RADIUS]);
-    scene_use(c, s->floorp);
+    scene_use(c, prog);
     scene_model(c, m4_scale(v3(fr, 1.0f, fr)));
     mesh_draw(&s->floor);
 }
@@ -366,7 +421,7 @@ static void draw(scene_ctx *c, float t)
     gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     gl.DepthMask(GL_FALSE);
-    draw_floor(c);
+    draw_floor(c, s->mask);
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     gl.DepthMask(GL_TRUE);
 
@@ -384,8 +439,8 @@ static void draw(scene_ctx *c, float t)
 
     /* 3. the floor over the reflection: its own light plus alpha times what is behind */
     gl.Enable(GL_BLEND);
-    gl.BlendFunc(GL_ONE, GL_SRC_ALPHA);
-    draw_floor(c);
+    gl.BlendFuncSeparate(GL_ONE, GL_SRC_ALPHA, GL_ZERO, GL_ONE);
+    draw_floor(c, s->floorp);
     gl.Disable(GL_BLEND);
 
     /* 4. the real scene, translucent caps last */
@@ -399,9 +454,22 @@ static void release(scene_ctx *c)
     sim_destroy(s->sim);
     s->sim = NULL;
     mesh_release(&s->ball);
+    mesh_release(&s->ball_mid);
+    mesh_release(&s->ball_lo);
     mesh_release(&s->cap);
     mesh_release(&s->cyl);
     mesh_release(&s->floor);
 }
 
-const scene_def scene_physics = { "physics", sizeof(physics_state), init, draw, release };
+/* reloaded parameters: layout, growth and emission tracks may all differ, so re-simulate */
+static void changed(scene_ctx *c)
+{
+    physics_state *s = c->state;
+    if (s->sim)
+        sim_invalidate(s->sim, -1);
+}
+
+const scene_def scene_physics = {
+    .name = "physics", .state_size = sizeof(physics_state), .init = init, .draw = draw, .release = release,
+    .changed = changed,
+};

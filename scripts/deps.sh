@@ -10,6 +10,7 @@ packages=(
     libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri   # headless GL (Mesa EGL surfaceless, llvmpipe)
     libstb-dev           # stb_image_write for PNG output
     glslang-tools        # glslangValidator checks every shader
+    g++ libglfw3-dev libimgui-dev   # the editor window: GLFW + Dear ImGui (one C++ file)
 )
 
 missing=()

@@ -5,8 +5,7 @@
 in Displaced {
     vec3 pos;
     vec3 normal;
-    vec3 obj;
-    float disp;
+    vec4 obj;     // xyz: point on the unit sphere, w: displacement
 } fs;
 uniform vec3 color_low;
 uniform vec3 color_mid;
@@ -24,13 +23,13 @@ void main()
     vec3 ember = vec3(0.0);
     if (dissolve > 0.0) {
         // per-pixel noise only while dissolving; threshold runs past both ends of k
-        float k = clamp(0.5 + 0.9 * noise_perlin(fs.obj * 4.0 + u_seed) + 0.25 * fs.disp, 0.0, 1.0);
+        float k = clamp(0.5 + 0.9 * noise_perlin(fs.obj.xyz * 4.0 + u_seed) + 0.25 * fs.obj.w, 0.0, 1.0);
         float edge = k - (dissolve * 1.2 - 0.1);
         if (edge < 0.0)
             discard;
-        ember = ember_color * (1.0 - smoothstep(0.0, 0.08, edge));
+        ember = ember_color * (1.0 - smoothstep(0.0, 0.1, edge)) * 1.5;
     }
-    float x = clamp(fs.disp * 2.4, -1.0, 1.0);
+    float x = clamp(fs.obj.w * 2.4, -1.0, 1.0);
     vec3 base = x < 0.0 ? mix(color_mid, color_low, -x) : mix(color_mid, color_high, x);
 
     vec3 N = normalize(fs.normal);

@@ -5,14 +5,12 @@ layout(triangle_strip, max_vertices = 3) out;
 in Displaced {
     vec3 pos;
     vec3 normal;
-    vec3 obj;
-    float disp;
+    vec4 obj;     // xyz: point on the unit sphere, w: displacement
 } gs_in[];
 out Displaced {
     vec3 pos;
     vec3 normal;
-    vec3 obj;
-    float disp;
+    vec4 obj;     // xyz: point on the unit sphere, w: displacement
 } gs_out;
 
 void main()
@@ -25,7 +23,6 @@ void main()
         gs_out.pos = gs_in[i].pos;
         gs_out.normal = N;
         gs_out.obj = gs_in[i].obj;
-        gs_out.disp = gs_in[i].disp;
         gl_Position = gl_in[i].gl_Position;
         EmitVertex();
     }

@@ -13,8 +13,8 @@ uniform vec3 u_seed;          // per sphere, so no two look alike
 out Displaced {
     vec3 pos;     // world
     vec3 normal;  // world, smooth
-    vec3 obj;     // point on the unit sphere (dissolve pattern)
-    float disp;   // d / sum of octave amplitudes, about [-1, 1]
+    vec4 obj;     // xyz: point on the unit sphere (dissolve pattern), w: d / sum of
+                  // the octave amplitudes, about [-1, 1] (one slot less than apart)
 } vs;
 
 void main()
@@ -35,7 +35,6 @@ void main()
     vec4 world = u_model * vec4(n * r, 1.0);
     vs.pos = world.xyz;
     vs.normal = u_normal_mat * N;
-    vs.obj = n;
-    vs.disp = g.w / max(amp_sum, 1e-4);
+    vs.obj = vec4(n, g.w / max(amp_sum, 1e-4));
     gl_Position = u_proj * u_view * world;
 }

@@ -3,8 +3,8 @@
 // the reflection shows (Fresnel: more at grazing angles). Toward the rim both give
 // way to the fog colour, which is also the clear colour, so the floor ends in the void.
 #include "common.glsl"
-#include "noise.glsl"
 in vec3 v_pos;
+in float v_noise;
 uniform vec3 floor_color;
 uniform float floor_radius;
 uniform float floor_reflect_min;
@@ -27,9 +27,8 @@ void main()
     vec2 d = abs(fract(g - 0.5) - 0.5) / max(w, 1e-4);
     float line = (1.0 - min(min(d.x, d.y), 1.0)) * (1.0 - smoothstep(0.25, 0.5, max(w.x, w.y)));
 
-    float n = noise_fbm(vec3(v_pos.xz * 0.45, 1.7), 3, 0.5);
-    vec3 tint = floor_color * (1.0 + floor_noise * n) + line * grid_strength * vec3(0.55, 0.75, 1.0);
-    vec3 lit = blinn_phong(v_pos, N, tint, tint, vec3(0.25), 24.0);
+    vec3 tint = floor_color * (1.0 + floor_noise * v_noise) + line * grid_strength * vec3(0.55, 0.75, 1.0);
+    vec3 lit = blinn_phong(v_pos, N, tint, tint, vec3(0.5), 40.0);
 
     float fres = mix(floor_reflect_min, floor_reflect_max, pow(1.0 - max(dot(N, V), 0.0), 4.0));
     fres *= 1.0 - 0.5 * line * grid_strength;
