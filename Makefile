@@ -30,7 +30,7 @@ HOTLOOP  := $(BUILD)/hotloop
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 DEPS_OK  := build/.deps-ok
 
-.PHONY: all run test test-unit test-san golden bench deps validate clean
+.PHONY: all run test test-unit san fuzz golden bench deps clean
 all: $(DEPS_OK) $(HOTLOOP)
 
 deps $(DEPS_OK): scripts/deps.sh
@@ -58,28 +58,37 @@ $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIB)
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS) -lcmocka
 
-# Until the editor window exists, `make run` renders a contact sheet of the demo.
+# The editor window on the bundled demo; with no display, a contact sheet instead.
 run: all
-	$(HOTLOOP) sheet --out $(BUILD)/contact-sheet.png
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then $(HOTLOOP) edit; else \
+	    echo "no display (DISPLAY and WAYLAND_DISPLAY are unset): rendering a contact sheet instead"; \
+	    $(HOTLOOP) sheet --out $(BUILD)/contact-sheet.png; fi
 
-# Unit, render, shader and command-line tests, then the same under ASan + UBSan.
-test: test-unit test-san
+# Unit, render, shader and command-line tests, the same again under ASan + UBSan,
+# and a short run of every fuzzer; one summary line at the end.
+test: all $(TESTS) san
+	@FUZZ_SECONDS=10 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	    tests/run.sh $(BUILD) build/san
 
 test-unit: all $(TESTS)
 	@tests/run.sh $(BUILD)
 
-test-san: $(DEPS_OK)
+san: $(DEPS_OK)
 	@$(MAKE) --no-print-directory BUILD=build/san SAN=1 OPT=-O1 all $(patsubst $(BUILD)/%,build/san/%,$(TESTS))
-	@ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	    tests/run.sh build/san
+
+# the fuzzers for longer (seconds per fuzzer: make fuzz FUZZ_SECONDS=600)
+FUZZ_SECONDS ?= 300
+fuzz: $(DEPS_OK)
+	@scripts/fuzz.sh $(FUZZ_SECONDS)
 
 # Regenerate the golden images on purpose (look at them before committing).
 golden: all $(BUILD)/tests/test_render
 	HOTLOOP_GOLDEN_UPDATE=1 $(BUILD)/tests/test_render
 
 # Figures, not pass/fail: milliseconds per frame, seek and compile times (docs/perf.md).
-bench: all $(BUILD)/bench/bench
-	$(BUILD)/bench/bench
+BENCHES := $(patsubst bench/%.c,$(BUILD)/bench/%,$(wildcard bench/*.c))
+bench: all $(BENCHES)
+	@for b in $(BENCHES); do echo "== $$b"; $$b || exit 1; done
 
 clean:
 	rm -rf build

@@ -1,10 +1,12 @@
-/* main: the `hotloop` command. Subcommands render frames headless (EGL), print
- * the project's timeline, make a contact sheet, and expand shaders for validation. */
+/* main: the `hotloop` command. Subcommands open the live editor window, render
+ * frames headless (EGL), print the project's timeline, make a contact sheet, and
+ * expand shaders for validation. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "demo.h"
 #include "diag.h"
+#include "edit.h"
 #include "fsio.h"
 #include "image.h"
 #include "offscreen.h"
@@ -18,6 +20,10 @@ static const char usage[] =
     "usage: hotloop COMMAND [options]\n"
     "\n"
     "commands:\n"
+    "  edit [DIR] [--size WxH] [--time T] [--loop A:B] [--paused]\n"
+    "                       the live editor window on the project in DIR (default: the bundled demo):\n"
+    "                       the picture is WxH (default 640x360, its aspect kept), playing from T\n"
+    "                       (or paused there), looping A..B seconds; needs a display (X11 or Wayland)\n"
     "  render [--project DIR] --time T [--size WxH] [--samples N] --out FILE.png\n"
     "  render [--project DIR] --from A --to B --fps N [--size WxH] [--samples N] --out DIR/\n"
     "                       one frame, or a sequence DIR/frame_00000.png ... (progress on stderr)\n"
@@ -29,7 +35,8 @@ static const char usage[] =
     "  --project defaults to the bundled demo. --size defaults to 640x360, --samples to 4.\n"
     "  --help, --version\n"
     "\n"
-    "exit status: 0 success, 1 an error in the project (named with file and line), 2 bad command line\n";
+    "exit status: 0 success (edit: the window was closed), 1 an error in the project (named with\n"
+    "file and line) or no display / OpenGL 3.3 window for edit, 2 bad command line\n";
 
 typedef struct opts {
     const char *project, *out;
@@ -242,7 +249,8 @@ static int cmd_sheet(opts *o)
     if (rc)
         return rc;
     float len = demo_length(s.dm);
-    int n = (int)(len / o->every) + 1, cols = o->cols, rows = (n + cols - 1) / cols, gap = 4;
+    /* frames in the middle of each interval, so scene boundaries (black, faded) are skipped */
+    int n = (int)(len / o->every + 0.5), cols = o->cols, rows = (n + cols - 1) / cols, gap = 4;
     int sw = cols * (s.w + gap) + gap, sh = rows * (s.h + gap) + gap;
     uint8_t *sheet = calloc((size_t)sw * (size_t)sh, 4);
     if (!sheet) {
@@ -252,7 +260,7 @@ static int cmd_sheet(opts *o)
     for (size_t i = 0; i < (size_t)sw * (size_t)sh; i++)
         memcpy(sheet + i * 4, "\x18\x18\x1c\xff", 4);
     for (int i = 0; i < n; i++) {
-        double t = i * o->every;
+        double t = (i + 0.5) * o->every;
         if (t >= len)
             t = len - 0.01;
         image_blit(sheet, sw, sh, session_frame(&s, t), s.w, s.h, gap + (i % cols) * (s.w + gap),
@@ -265,6 +273,51 @@ static int cmd_sheet(opts *o)
     free(sheet);
     session_close(&s);
     return rc;
+}
+
+static int cmd_edit(int argc, char **argv)
+{
+    edit_opts e = { .width = 640, .height = 360 };
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--size")) {
+            if (!v || sscanf(v, "%dx%d", &e.width, &e.height) != 2 || e.width < 16 || e.height < 16 ||
+                e.width > 8192 || e.height > 8192)
+                return bad_usage("--size wants WxH (e.g. 640x360), got '%s'", v ? v : "");
+            i++;
+        } else if (!strcmp(a, "--time")) {
+            if (parse_num(v, &e.time) || e.time < 0)
+                return bad_usage("--time needs a number of seconds, got '%s'", v ? v : "");
+            e.has_time = 1;
+            i++;
+        } else if (!strcmp(a, "--loop")) {
+            char a_s[64], b_s[64];
+            const char *colon = v ? strchr(v, ':') : NULL;
+            if (!colon || (size_t)(colon - v) >= sizeof a_s || strlen(colon + 1) >= sizeof b_s)
+                return bad_usage("--loop wants A:B in seconds (e.g. 48:96), got '%s'", v ? v : "");
+            memcpy(a_s, v, (size_t)(colon - v));
+            a_s[colon - v] = 0;
+            strcpy(b_s, colon + 1);
+            if (parse_num(a_s, &e.loop_in) || parse_num(b_s, &e.loop_out) || e.loop_in < 0 || e.loop_out <= e.loop_in)
+                return bad_usage("--loop wants A:B with 0 <= A < B, got '%s'", v);
+            e.has_loop = 1;
+            i++;
+        } else if (!strcmp(a, "--paused")) {
+            e.paused = 1;
+        } else if (!strcmp(a, "--project") && v) {
+            e.project = v;
+            i++;
+        } else if (a[0] == '-' && a[1]) {
+            return bad_usage("unknown option '%s'", a);
+        } else if (e.project) {
+            return bad_usage("edit takes one project directory, got a second: '%s'", a);
+        } else {
+            e.project = a;
+        }
+    }
+    if (!e.project)
+        e.project = fsio_default_project();
+    return edit_run(&e);
 }
 
 static int cmd_expand(int argc, char **argv)
@@ -299,6 +352,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "expand"))
         return cmd_expand(argc, argv);
+    if (!strcmp(argv[1], "edit"))
+        return cmd_edit(argc, argv);
     opts o = { 0 };
     int rc = parse_opts(argc, argv, &o);
     if (rc)

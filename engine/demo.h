@@ -30,8 +30,9 @@ void demo_close(demo *dm);
 /* Hot reload: `path` changed on disk (as the host names files: root + "/shaders/x.glsl").
  * Shaders: every program that used the file (or failed its last build) is rebuilt and
  * swapped in only if it compiles and links. Scene .ini: re-parsed and merged by name
- * into the scene's parameters, so handles stay valid; a file with errors changes
- * nothing. project.ini: new lengths and fade apply; a changed scene list sets
+ * into the scene's parameters, so handles stay valid; the good lines of a file with
+ * errors apply, the broken ones keep their old values, and an empty, unreadable or
+ * binary file (a half-written save) changes nothing. project.ini: new lengths and fade apply; a changed scene list sets
  * `reopen` (the host opens the project anew). Errors go through diag; the last good
  * state always stays in place. */
 typedef struct demo_reload {

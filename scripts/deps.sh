@@ -11,6 +11,8 @@ packages=(
     libstb-dev           # stb_image_write for PNG output
     glslang-tools        # glslangValidator checks every shader
     g++ libglfw3-dev libimgui-dev   # the editor window: GLFW + Dear ImGui (one C++ file)
+    clang libclang-rt-14-dev        # libFuzzer for the parsers' fuzz targets
+    xvfb x11-apps imagemagick xdotool   # the editor's window test runs under Xvfb
 )
 
 missing=()

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Runs every test binary in BUILD/tests and every tests/*_test.sh, then prints one
-# summary line "N passed, N failed" over all of them.
+# Runs every test binary in BUILD/tests and every tests/*_test.sh for each build
+# directory given (default: build), then the fuzzers for $FUZZ_SECONDS seconds each
+# if set, and prints one summary line "N passed, N failed" over all of them.
 set -u
-build=${1:-build}
+[ $# -gt 0 ] || set -- build
 passed=0 failed=0 broken=()
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
@@ -27,19 +28,27 @@ run_one() {
         broken+=("$name")
         sed 's/^/    /' "$log"
     fi
-    printf '  %-24s %d ok, %d failing\n' "$name" "$p" "$f"
+    printf "  %-32s %d ok, %d failing\n" "$name" "$p" "$f"
     passed=$((passed + p))
     failed=$((failed + f))
 }
 
-for t in "$build"/tests/test_*; do
-    [ -x "$t" ] || continue
-    run_one "$(basename "$t")" "$t"
+for build in "$@"; do
+    echo "$build:"
+    for t in "$build"/tests/test_*; do
+        [ -x "$t" ] || continue
+        case $t in *.o|*.d) continue ;; esac
+        run_one "$t" "$t"
+    done
+    for s in tests/*_test.sh; do
+        [ -f "$s" ] || continue
+        run_one "$s ($build)" bash "$s" "$build"
+    done
 done
-for s in tests/*_test.sh; do
-    [ -f "$s" ] || continue
-    run_one "$(basename "$s" .sh)" bash "$s" "$build"
-done
+if [ -n "${FUZZ_SECONDS:-}" ]; then
+    echo "fuzzers, ${FUZZ_SECONDS} s each:"
+    run_one fuzz scripts/fuzz.sh "$FUZZ_SECONDS"
+fi
 
 [ ${#broken[@]} -eq 0 ] || echo "failing: ${broken[*]}"
 echo "$passed passed, $failed failed"

@@ -1,0 +1,370 @@
+/* edit: the editor's main loop. Each frame: window events, live_update (hot reload,
+ * write-back), the timeline, keys, panels, then the demo at the timeline's t drawn
+ * into a framebuffer sized to the viewport and blitted there under the panels. */
+#include <GLFW/glfw3.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "clock.h"
+#include "edit.h"
+#include "fsio.h"
+#include "gl.h"
+#include "image.h"
+#include "live.h"
+#include "panels.h"
+#include "timeline.h"
+#include "ui.h"
+#include "window.h"
+
+/* above this a full-resolution frame cannot follow the mouse: scrub at half size */
+#define EDIT_SCRUB_MS 40.0
+
+static volatile sig_atomic_t quit_signal;
+
+static void on_signal(int sig)
+{
+    quit_signal = sig;
+}
+
+/* the demo's render target: colour + depth/stencil renderbuffers */
+typedef struct target {
+    GLuint fbo, color, depth;
+    int w, h;
+} target;
+
+static void target_free(target *t)
+{
+    if (t->fbo) {
+        gl.DeleteFramebuffers(1, &t->fbo);
+        gl.DeleteRenderbuffers(1, &t->color);
+        gl.DeleteRenderbuffers(1, &t->depth);
+    }
+    memset(t, 0, sizeof *t);
+}
+
+static GLuint make_rb(GLenum fmt, int w, int h)
+{
+    GLuint rb;
+    gl.GenRenderbuffers(1, &rb);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, rb);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, fmt, w, h);
+    return rb;
+}
+
+static int target_size(target *t, int w, int h)
+{
+    if (t->fbo && t->w == w && t->h == h)
+        return 0;
+    target_free(t);
+    gl.GenFramebuffers(1, &t->fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, t->fbo);
+    t->color = make_rb(GL_RGBA8, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t->color);
+    t->depth = make_rb(GL_DEPTH24_STENCIL8, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, t->depth);
+    int ok = gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (!ok) {
+        fprintf(stderr, "hotloop: error: cannot create a %dx%d render target\n", w, h);
+        target_free(t);
+        return -1;
+    }
+    t->w = w;
+    t->h = h;
+    return 0;
+}
+
+/* F12: the demo viewport as it is now, at its render size */
+static void screenshot(const target *t, const char *root, double time, char *note, size_t note_size)
+{
+    uint8_t *px = malloc((size_t)t->w * (size_t)t->h * 4);
+    if (!px)
+        return;
+    gl.BindFramebuffer(GL_FRAMEBUFFER, t->fbo);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, t->w, t->h, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    size_t stride = (size_t)t->w * 4;
+    for (int y = 0; y < t->h / 2; y++) { /* GL rows come bottom-up */
+        uint8_t *a = px + (size_t)y * stride, *b = px + (size_t)(t->h - 1 - y) * stride;
+        for (size_t i = 0; i < stride; i++) {
+            uint8_t c = a[i];
+            a[i] = b[i];
+            b[i] = c;
+        }
+    }
+    for (size_t i = 3; i < stride * (size_t)t->h; i += 4)
+        px[i] = 255; /* what is seen, not the demo's alpha */
+    char dir[4096], path[4200];
+    snprintf(dir, sizeof dir, "%s/build/screenshots", root);
+    snprintf(path, sizeof path, "%s/t%08.3f.png", dir, time);
+    if (fsio_mkdir_p(dir) == 0 && image_write_png(path, px, t->w, t->h) == 0) {
+        fprintf(stderr, "hotloop: screenshot %s (%dx%d)\n", path, t->w, t->h);
+        snprintf(note, note_size, "screenshot %.400s (%dx%d)", path, t->w, t->h);
+    } else {
+        snprintf(note, note_size, "screenshot failed: cannot write %.400s", path);
+    }
+    free(px);
+}
+
+typedef struct editor {
+    window *win;
+    live *lv;
+    timeline tl;
+    panels pn;
+    target rt;
+    const edit_opts *o;
+    int quit;
+    int shot;                 /* F12 pressed: write after this frame's render */
+    int ui_ok;
+} editor;
+
+static void key(editor *e, int k, int mods, int repeat)
+{
+    timeline *tl = &e->tl;
+    panels *pn = &e->pn;
+    const project *pj = demo_project(live_demo(e->lv));
+    int ctrl = mods & WINDOW_MOD_CTRL, shift = mods & WINDOW_MOD_SHIFT;
+    double before = tl->t;
+    if (ctrl) {
+        if (k == GLFW_KEY_Q && !repeat)
+            e->quit = 1;
+        if (k == GLFW_KEY_Z || k == GLFW_KEY_Y) {
+            int redo = k == GLFW_KEY_Y || shift;
+            int done = redo ? live_redo(e->lv, pn->now_ms) : live_undo(e->lv, pn->now_ms);
+            snprintf(pn->note, sizeof pn->note, "%s", done ? (redo ? "redone" : "undone")
+                                                           : (redo ? "nothing to redo" : "nothing to undo"));
+            pn->dirty |= done;
+        }
+        return;
+    }
+    int frames = shift ? (int)(tl->fps > 0 ? tl->fps : 60) : 1;
+    switch (k) {
+    case GLFW_KEY_ESCAPE: e->quit = 1; break;
+    case GLFW_KEY_SPACE: if (!repeat) timeline_toggle_play(tl); break;
+    case GLFW_KEY_L:
+        if (shift)
+            timeline_clear_loop(tl);
+        else if (!repeat)
+            timeline_loop_scene(tl, pj);
+        break;
+    case GLFW_KEY_LEFT_BRACKET: timeline_set_in(tl); break;
+    case GLFW_KEY_RIGHT_BRACKET: timeline_set_out(tl); break;
+    case GLFW_KEY_LEFT: timeline_step(tl, -frames); break;
+    case GLFW_KEY_RIGHT: timeline_step(tl, frames); break;
+    case GLFW_KEY_HOME: timeline_seek(tl, 0); break;
+    case GLFW_KEY_END: timeline_seek(tl, tl->length); break;
+    case GLFW_KEY_PAGE_UP: timeline_jump_scene(tl, pj, -1); break;
+    case GLFW_KEY_PAGE_DOWN: timeline_jump_scene(tl, pj, 1); break;
+    case GLFW_KEY_EQUAL: case GLFW_KEY_KP_ADD: timeline_set_speed(tl, tl->speed * 2); break;
+    case GLFW_KEY_MINUS: case GLFW_KEY_KP_SUBTRACT: timeline_set_speed(tl, tl->speed * 0.5); break;
+    case GLFW_KEY_TAB: if (!repeat) pn->overlay = !pn->overlay; break;
+    case GLFW_KEY_F12: if (!repeat) e->shot = 1; break;
+    default: break;
+    }
+    if (tl->t != before)
+        pn->dirty = 1;
+}
+
+/* every key since the last frame; none while a text field has the keyboard */
+static void keys(editor *e)
+{
+    int k, mods, repeat, typing = ui_want_keyboard();
+    while (window_next_key(e->win, &k, &mods, &repeat))
+        if (!typing)
+            key(e, k, mods, repeat);
+}
+
+static int start(editor *e, const edit_opts *o)
+{
+    int pw = o->width > 0 ? o->width : 640, ph = o->height > 0 ? o->height : 360;
+    window_desc wd = { .title = "hotloop", .width = pw + (int)PANELS_LEFT_W,
+                       .height = ph + (int)(PANELS_TIMELINE_H + PANELS_MESSAGES_H) };
+    e->win = window_create(&wd);
+    if (!e->win)
+        return -1;
+    const char *missing = NULL;
+    if (gl_load(window_proc, &missing)) {
+        fprintf(stderr, "hotloop: error: OpenGL entry point %s is missing\n", missing);
+        return -1;
+    }
+    if (ui_init(window_native(e->win))) {
+        fprintf(stderr, "hotloop: error: cannot start the user interface (Dear ImGui on OpenGL 3.3)\n");
+        return -1;
+    }
+    e->ui_ok = 1;
+    e->lv = live_open(o->project, pw, ph);
+    if (!e->lv) {
+        fprintf(stderr, "hotloop: error: cannot open the project in '%s'\n", o->project);
+        return -1;
+    }
+    demo *dm = live_demo(e->lv);
+    timeline_init(&e->tl, demo_length(dm));
+    if (o->has_time)
+        timeline_seek(&e->tl, o->time);
+    if (o->has_loop) {
+        double in = o->loop_in < 0 ? 0 : o->loop_in, out = o->loop_out > e->tl.length ? e->tl.length : o->loop_out;
+        if (in < out) {
+            e->tl.loop_in = in;
+            e->tl.loop_out = out;
+            e->tl.loop_on = 1;
+            if (!o->has_time)
+                timeline_seek(&e->tl, in);
+        }
+    }
+    e->tl.playing = !o->paused;
+    panels_init(&e->pn, e->lv, &e->tl);
+    e->pn.root = o->project;
+    const GLubyte *r = gl.GetString(GL_RENDERER);
+    static char renderer[160];
+    snprintf(renderer, sizeof renderer, "%s (%s)", r ? (const char *)r : "unknown renderer", window_api());
+    e->pn.renderer = renderer;
+    char title[PROJECT_NAME_MAX + 4200];
+    snprintf(title, sizeof title, "hotloop - %s - %s", demo_project(dm)->name, o->project);
+    window_set_title(e->win, title);
+    return 0;
+}
+
+/* the demo's picture: where it goes on screen, in framebuffer pixels (GL's y up) */
+typedef struct placement { int x, y, w, h; } placement;
+
+static placement place(editor *e, ui_rect vp, int fb_h, float scale)
+{
+    int pw = e->o->width > 0 ? e->o->width : 640, ph = e->o->height > 0 ? e->o->height : 360;
+    ui_rect r = panels_fit(vp, pw, ph);
+    placement p = { (int)(r.x * scale + 0.5f), 0, (int)(r.w * scale + 0.5f), (int)(r.h * scale + 0.5f) };
+    p.y = fb_h - (int)((r.y + r.h) * scale + 0.5f);
+    if (p.w < 1)
+        p.w = 1;
+    if (p.h < 1)
+        p.h = 1;
+    return p;
+}
+
+static void frame(editor *e, double now, double dt, int *first)
+{
+    panels *pn = &e->pn;
+    timeline *tl = &e->tl;
+    pn->now_ms = now;
+    if (live_update(e->lv, now) > 0)
+        pn->dirty = 1;
+    demo *dm = live_demo(e->lv);
+    if ((double)demo_length(dm) != tl->length) {
+        timeline_set_length(tl, demo_length(dm));
+        pn->view1 = pn->view0; /* refit the strip */
+        pn->dirty = 1;
+    }
+    double before = tl->t;
+    if (!pn->scrubbing)
+        timeline_advance(tl, dt);
+    if (tl->t != before)
+        pn->dirty = 1;
+
+    int ww, wh, fw, fh;
+    window_size(e->win, &ww, &wh);
+    window_framebuffer_size(e->win, &fw, &fh);
+    float scale = ww > 0 ? (float)fw / (float)ww : 1.0f;
+    ui_frame_begin();
+    keys(e);
+    panels_layout l = panels_layout_for((float)ww, (float)wh, pn->overlay);
+    int flags = UI_WIN_FIXED | (pn->overlay ? UI_WIN_TRANSPARENT : 0);
+    panels_params(pn, l.params, flags);
+    panels_status(pn, l.status, flags);
+    panels_messages(pn, l.messages, flags);
+    panels_timeline(pn, l.timeline, flags);
+    panels_end_frame(pn);
+
+    placement pl = place(e, l.viewport, fh, scale);
+    int low = pn->scrubbing && pn->render_ms > EDIT_SCRUB_MS;
+    int rw = low ? (pl.w + 1) / 2 : pl.w, rh = low ? (pl.h + 1) / 2 : pl.h;
+    if (fw > 0 && fh > 0 && (rw != e->rt.w || rh != e->rt.h)) {
+        if (target_size(&e->rt, rw, rh) == 0)
+            live_resize(e->lv, rw, rh);
+        pn->dirty = 1;
+    }
+    pn->low_res = low;
+    pn->render_w = e->rt.w;
+    pn->render_h = e->rt.h;
+    if (e->rt.fbo && (pn->dirty || *first)) {
+        double t0 = clock_ms();
+        gl.BindFramebuffer(GL_FRAMEBUFFER, e->rt.fbo);
+        demo_frame(live_demo(e->lv), (float)tl->t);
+        gl.Finish(); /* so the time measured is the GPU's too */
+        pn->render_ms = clock_ms() - t0;
+        pn->dirty = 0;
+    }
+    if (e->shot && e->rt.fbo) {
+        screenshot(&e->rt, e->o->project, tl->t, pn->note, sizeof pn->note);
+        e->shot = 0;
+    }
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.Viewport(0, 0, fw, fh);
+    gl.ClearColor(0.05f, 0.05f, 0.06f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    if (e->rt.fbo) {
+        gl.BindFramebuffer(GL_READ_FRAMEBUFFER, e->rt.fbo);
+        gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        gl.BlitFramebuffer(0, 0, e->rt.w, e->rt.h, pl.x, pl.y, pl.x + pl.w, pl.y + pl.h, GL_COLOR_BUFFER_BIT,
+                           low ? GL_LINEAR : GL_NEAREST);
+        gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
+    ui_render();
+    window_swap(e->win);
+    if (*first) {
+        fprintf(stderr, "hotloop: editing %s in a %dx%d window, demo %dx%d, %s\n", e->o->project, ww, wh, e->rt.w,
+                e->rt.h, pn->renderer);
+        *first = 0;
+    }
+}
+
+int edit_run(const edit_opts *o)
+{
+    if (!window_display_available()) {
+        fprintf(stderr, "hotloop: no display (DISPLAY and WAYLAND_DISPLAY are unset): use 'hotloop render' or "
+                        "'make run' (a contact sheet) instead\n");
+        return 1;
+    }
+    editor *e = calloc(1, sizeof *e);
+    if (!e)
+        return 1;
+    e->o = o;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    int rc = 1;
+    if (start(e, o) == 0) {
+        double last = clock_ms(), fps_t = last;
+        int first = 1, fps_n = 0;
+        while (!e->quit && !quit_signal && !window_should_close(e->win)) {
+            /* paused and unchanged: sleep until an event, but look at the files often */
+            window_poll(e->win, e->tl.playing || e->pn.scrubbing || e->pn.dirty ? 0 : 1.0 / 30);
+            double now = clock_ms(), dt = (now - last) / 1000.0;
+            last = now;
+            frame(e, now, dt > 0.1 ? 0.1 : dt, &first); /* a stall (a compile) does not jump the playhead */
+            e->pn.frame_ms = e->pn.frame_ms * 0.9 + (clock_ms() - now) * 0.1;
+            fps_n++;
+            if (now - fps_t >= 500) {
+                e->pn.fps = fps_n * 1000.0 / (now - fps_t);
+                fps_t = now;
+                fps_n = 0;
+            }
+        }
+        live_flush(e->lv);
+        rc = 0;
+        if (quit_signal)
+            fprintf(stderr, "hotloop: %s: quitting\n", quit_signal == SIGINT ? "interrupted" : "terminated");
+    }
+    target_free(&e->rt);
+    if (e->lv)
+        live_close(e->lv);
+    if (e->ui_ok)
+        ui_shutdown();
+    window_destroy(e->win);
+    free(e);
+    return rc;
+}

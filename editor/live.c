@@ -1,0 +1,522 @@
+/* live: the editor's project session. File events become reloads on the next frame
+ * (the last good state stays on failure), widget edits apply at once, go on the undo
+ * stack and are written back to the scene's .ini after a quiet spell; a file the user
+ * changed meanwhile is reloaded first and the edits are re-applied onto its new text. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "clock.h"
+#include "diag.h"
+#include "fsio.h"
+#include "inifile.h"
+#include "live.h"
+#include "undo.h"
+#include "watch.h"
+
+#define LIVE_DEBOUNCE_MS 300.0
+#define LIVE_MSG_MAX 64
+#define LIVE_MSG_LEN 512
+#define LIVE_FPS 60.0f
+
+typedef struct pending_edit {
+    int param;
+    int has_key;
+    float key_time;
+    float v[3];
+    interp mode;
+} pending_edit;
+
+typedef struct live_scene {
+    inifile_stamp stamp;       /* the .ini as last read or written */
+    pending_edit *edits;
+    int nedits, capedits;
+    double last_edit_ms;
+} live_scene;
+
+typedef struct live_msg {
+    char text[LIVE_MSG_LEN];
+    char tag[256];             /* the file whose reload produced it, "" otherwise */
+} live_msg;
+
+struct live {
+    demo *dm;
+    watch *w;
+    char root[256];
+    int width, height;
+    live_scene *scenes;
+    int nscenes;
+    undo_stack undo;
+    live_status status;
+    live_msg msgs[LIVE_MSG_MAX];
+    int nmsg;
+    const char *tag;           /* tag for messages arriving now */
+    char (*changed)[512];      /* paths reported by this frame's poll */
+    int nchanged, capchanged;
+};
+
+/* ---- messages ---- */
+
+static void sink(void *user, diag_level level, const char *line)
+{
+    live *lv = user;
+    (void)level;
+    fprintf(stderr, "%s\n", line);
+    if (lv->nmsg == LIVE_MSG_MAX) {
+        memmove(lv->msgs, lv->msgs + 1, sizeof lv->msgs[0] * (LIVE_MSG_MAX - 1));
+        lv->nmsg--;
+    }
+    live_msg *m = &lv->msgs[lv->nmsg++];
+    snprintf(m->text, sizeof m->text, "%s", line);
+    snprintf(m->tag, sizeof m->tag, "%s", lv->tag ? lv->tag : "");
+}
+
+/* a clean reload of path: its old messages go (and those naming it) */
+static void clear_messages(live *lv, const char *path)
+{
+    size_t n = strlen(path);
+    int k = 0;
+    for (int i = 0; i < lv->nmsg; i++) {
+        const live_msg *m = &lv->msgs[i];
+        int drop = !strcmp(m->tag, path) || (!strncmp(m->text, path, n) && m->text[n] == ':');
+        if (!drop)
+            lv->msgs[k++] = *m;
+    }
+    lv->nmsg = k;
+}
+
+int live_message_count(const live *lv) { return lv->nmsg; }
+const char *live_message(const live *lv, int i) { return i >= 0 && i < lv->nmsg ? lv->msgs[i].text : NULL; }
+const live_status *live_get_status(const live *lv) { return &lv->status; }
+demo *live_demo(live *lv) { return lv->dm; }
+
+/* ---- opening ---- */
+
+static void join(char *out, size_t n, const char *root, const char *rel)
+{
+    snprintf(out, n, "%s%s%s", root, root[0] ? "/" : "", rel);
+}
+
+static void stamp_scene(live *lv, int i)
+{
+    scene_ctx *c = demo_scene(lv->dm, i);
+    size_t len = 0;
+    char *text = c ? fsio_read(NULL, c->ini_path, &len) : NULL;
+    lv->scenes[i].stamp = text ? inifile_stamp_text(text, len) : (inifile_stamp){ 0 };
+    free(text);
+}
+
+static void free_scenes(live *lv)
+{
+    for (int i = 0; i < lv->nscenes; i++)
+        free(lv->scenes[i].edits);
+    free(lv->scenes);
+    lv->scenes = NULL;
+    lv->nscenes = 0;
+}
+
+static int attach_demo(live *lv, demo *dm)
+{
+    int n = demo_scene_count(dm);
+    live_scene *s = calloc((size_t)(n ? n : 1), sizeof *s);
+    if (!s)
+        return -1;
+    free_scenes(lv);
+    lv->dm = dm;
+    lv->scenes = s;
+    lv->nscenes = n;
+    for (int i = 0; i < n; i++)
+        stamp_scene(lv, i);
+    undo_clear(&lv->undo); /* entries name scene and parameter indices of the old demo */
+    return 0;
+}
+
+static demo *open_demo(live *lv)
+{
+    demo_desc d = { .root = lv->root, .read = fsio_read, .width = lv->width, .height = lv->height };
+    return demo_open(&d);
+}
+
+live *live_open(const char *root, int width, int height)
+{
+    live *lv = calloc(1, sizeof *lv);
+    if (!lv)
+        return NULL;
+    snprintf(lv->root, sizeof lv->root, "%s", root && strcmp(root, ".") ? root : "");
+    size_t n = strlen(lv->root);
+    while (n > 1 && lv->root[n - 1] == '/')
+        lv->root[--n] = '\0'; /* the demo and the watch must spell paths alike */
+    lv->width = width;
+    lv->height = height;
+    diag_set_sink(sink, lv);
+    demo *dm = open_demo(lv);
+    if (!dm || attach_demo(lv, dm)) {
+        demo_close(dm);
+        live_close(lv);
+        return NULL;
+    }
+    lv->w = watch_open();
+    if (lv->w) {
+        char dir[300];
+        watch_add_dir_only(lv->w, lv->root);
+        join(dir, sizeof dir, lv->root, "shaders");
+        watch_add_dir(lv->w, dir);
+        join(dir, sizeof dir, lv->root, "scenes");
+        watch_add_dir(lv->w, dir);
+    } else {
+        diag_report(DIAG_WARNING, NULL, 0, 0, "files are not watched: edits on disk are not reloaded");
+    }
+    return lv;
+}
+
+void live_close(live *lv)
+{
+    if (!lv)
+        return;
+    if (lv->dm)
+        live_flush(lv);
+    demo_close(lv->dm);
+    watch_close(lv->w);
+    free_scenes(lv);
+    free(lv->changed);
+    diag_set_sink(NULL, NULL);
+    free(lv);
+}
+
+void live_resize(live *lv, int width, int height)
+{
+    lv->width = width;
+    lv->height = height;
+    demo_resize(lv->dm, width, height);
+}
+
+/* ---- edits ---- */
+
+static param *param_at(live *lv, int scene, int index)
+{
+    scene_ctx *c = demo_scene(lv->dm, scene);
+    return c && index >= 0 && index < c->params.count ? &c->params.items[index] : NULL;
+}
+
+/* the key within half a frame of t, or -1 */
+static int key_near(const param *p, float t)
+{
+    int best = -1;
+    float bd = 0.5f / LIVE_FPS;
+    for (int k = 0; k < p->nkeys; k++) {
+        float d = p->keys[k].time - t;
+        d = d < 0 ? -d : d;
+        if (d <= bd) {
+            bd = d;
+            best = k;
+        }
+    }
+    return best;
+}
+
+/* the value v would take after the parameter's clamping and rounding */
+static void clamped(const param *p, const float v[3], float out[3])
+{
+    param tmp = *p;
+    tmp.keys = NULL;
+    tmp.nkeys = 0;
+    memset(tmp.value, 0, sizeof tmp.value);
+    param_set_value(&tmp, v);
+    memcpy(out, tmp.value, sizeof tmp.value);
+}
+
+static void scene_changed(live *lv, int scene)
+{
+    scene_ctx *c = demo_scene(lv->dm, scene);
+    if (c && c->def && c->def->changed)
+        c->def->changed(c);
+}
+
+/* sets the constant or the key at key_time; returns the key's interpolation */
+static interp apply_value(param *p, int has_key, float key_time, const float v[3])
+{
+    if (!has_key) {
+        param_set_value(p, v);
+        return INTERP_NONE;
+    }
+    float c[3];
+    clamped(p, v, c);
+    for (int k = 0; k < p->nkeys; k++)
+        if (p->keys[k].time == key_time) {
+            memcpy(p->keys[k].value, c, sizeof c);
+            return p->keys[k].mode;
+        }
+    /* a new key takes the interpolation of the segment it splits */
+    interp mode = INTERP_LINEAR;
+    for (int k = 0; k < p->nkeys && p->keys[k].time < key_time; k++)
+        mode = p->keys[k].mode;
+    param_add_key(p, key_time, c, mode, 0);
+    return mode;
+}
+
+static void schedule(live *lv, int scene, int index, int has_key, float key_time, interp mode, double now_ms)
+{
+    live_scene *s = &lv->scenes[scene];
+    const param *p = param_at(lv, scene, index);
+    pending_edit e = { index, has_key, key_time, { 0 }, mode };
+    if (has_key) {
+        for (int k = 0; k < p->nkeys; k++)
+            if (p->keys[k].time == key_time)
+                memcpy(e.v, p->keys[k].value, sizeof e.v);
+    } else {
+        memcpy(e.v, p->value, sizeof e.v);
+    }
+    s->last_edit_ms = now_ms;
+    for (int i = 0; i < s->nedits; i++) {
+        pending_edit *o = &s->edits[i];
+        if (o->param == index && o->has_key == has_key && (!has_key || o->key_time == key_time)) {
+            *o = e;
+            return;
+        }
+    }
+    if (s->nedits == s->capedits) {
+        int cap = s->capedits ? s->capedits * 2 : 8;
+        pending_edit *n = realloc(s->edits, sizeof *n * (size_t)cap);
+        if (!n)
+            return;
+        s->edits = n;
+        s->capedits = cap;
+    }
+    s->edits[s->nedits++] = e;
+}
+
+void live_set_param(live *lv, int scene, int index, const float v[3], float time, double now_ms)
+{
+    param *p = param_at(lv, scene, index);
+    if (!p)
+        return;
+    undo_entry u = { .scene = scene, .param = index };
+    int k = p->nkeys > 0 ? key_near(p, time) : -1;
+    if (p->nkeys > 0) {
+        u.has_key = 1;
+        u.key_time = k >= 0 ? p->keys[k].time : time;
+        /* a new key starts from where the curve was, so undo puts the picture back */
+        param_eval(p, u.key_time, u.before);
+        if (k >= 0)
+            memcpy(u.before, p->keys[k].value, sizeof u.before);
+    } else {
+        memcpy(u.before, p->value, sizeof u.before);
+    }
+    interp mode = apply_value(p, u.has_key, u.key_time, v);
+    p = param_at(lv, scene, index);
+    if (u.has_key)
+        clamped(p, v, u.after);
+    else
+        memcpy(u.after, p->value, sizeof u.after);
+    undo_record(&lv->undo, &u);
+    schedule(lv, scene, index, u.has_key, u.key_time, mode, now_ms);
+    scene_changed(lv, scene);
+}
+
+void live_begin_gesture(live *lv) { undo_begin_gesture(&lv->undo); }
+void live_end_gesture(live *lv) { undo_end_gesture(&lv->undo); }
+
+static int apply_entry(live *lv, const undo_entry *e, const float v[3], double now_ms)
+{
+    param *p = param_at(lv, e->scene, e->param);
+    if (!p)
+        return 0;
+    interp mode = apply_value(p, e->has_key, e->key_time, v);
+    schedule(lv, e->scene, e->param, e->has_key, e->key_time, mode, now_ms);
+    scene_changed(lv, e->scene);
+    return 1;
+}
+
+int live_undo(live *lv, double now_ms)
+{
+    undo_entry e;
+    return undo_undo(&lv->undo, &e) && apply_entry(lv, &e, e.before, now_ms);
+}
+
+int live_redo(live *lv, double now_ms)
+{
+    undo_entry e;
+    return undo_redo(&lv->undo, &e) && apply_entry(lv, &e, e.after, now_ms);
+}
+
+/* ---- reloads ---- */
+
+/* the edits not yet written win over the file just reloaded */
+static void reapply_pending(live *lv, int scene)
+{
+    live_scene *s = &lv->scenes[scene];
+    for (int i = 0; i < s->nedits; i++) {
+        const pending_edit *e = &s->edits[i];
+        param *p = param_at(lv, scene, e->param);
+        if (p)
+            apply_value(p, e->has_key, e->key_time, e->v);
+    }
+    if (s->nedits)
+        scene_changed(lv, scene);
+}
+
+static int scene_of_ini(live *lv, const char *path)
+{
+    for (int i = 0; i < lv->nscenes; i++)
+        if (!strcmp(demo_scene(lv->dm, i)->ini_path, path))
+            return i;
+    return -1;
+}
+
+static void reopen(live *lv)
+{
+    live_flush(lv);
+    demo *dm = open_demo(lv);
+    if (!dm) {
+        diag_report(DIAG_NOTE, NULL, 0, 0, "the project stays as it was");
+        return;
+    }
+    demo *old = lv->dm;
+    if (attach_demo(lv, dm)) {
+        demo_close(dm);
+        return;
+    }
+    demo_close(old);
+}
+
+/* one file: reloaded into the demo, logged; 1 if it belongs to the project */
+static int reload_file(live *lv, const char *path, double now_ms)
+{
+    int scene = scene_of_ini(lv, path);
+    size_t len = 0;
+    char *text = scene >= 0 ? fsio_read(NULL, path, &len) : NULL;
+    lv->tag = path;
+    demo_reload r;
+    int ours = demo_file_changed(lv->dm, path, &r);
+    if (!ours) {
+        lv->tag = NULL;
+        free(text);
+        return 0;
+    }
+    if (scene >= 0) {
+        if (text)
+            lv->scenes[scene].stamp = inifile_stamp_text(text, len);
+        reapply_pending(lv, scene);
+    }
+    free(text);
+    int ok = r.programs_failed + r.params_failed + r.project_failed == 0;
+    if (ok) {
+        lv->tag = NULL;
+        clear_messages(lv, path);
+        fprintf(stderr, "reload %s ok %.1f ms\n", path, r.ms);
+    } else {
+        diag_report(DIAG_NOTE, path, 0, 0, "reload failed in %.1f ms: the last good version stays", r.ms);
+        lv->tag = NULL;
+        lv->status.failures++;
+    }
+    snprintf(lv->status.last_file, sizeof lv->status.last_file, "%s", path);
+    lv->status.last_ok = ok;
+    lv->status.last_ms = r.ms;
+    lv->status.last_at_ms = now_ms;
+    lv->status.reloads++;
+    if (r.reopen)
+        reopen(lv);
+    return 1;
+}
+
+static void on_change(void *user, const char *path)
+{
+    live *lv = user;
+    if (lv->nchanged == lv->capchanged) {
+        int cap = lv->capchanged ? lv->capchanged * 2 : 16;
+        void *n = realloc(lv->changed, sizeof *lv->changed * (size_t)cap);
+        if (!n)
+            return;
+        lv->changed = n;
+        lv->capchanged = cap;
+    }
+    snprintf(lv->changed[lv->nchanged++], sizeof lv->changed[0], "%s", path);
+}
+
+/* ---- write-back ---- */
+
+static void write_back(live *lv, int scene, double now_ms)
+{
+    live_scene *s = &lv->scenes[scene];
+    if (!s->nedits)
+        return;
+    scene_ctx *c = demo_scene(lv->dm, scene);
+    size_t len = 0;
+    char *text = fsio_read(NULL, c->ini_path, &len);
+    if (!text) {
+        diag_report(DIAG_ERROR, c->ini_path, 0, 0, "cannot read the file to write the edits back");
+        s->nedits = 0;
+        return;
+    }
+    if (s->stamp.valid && (s->stamp.len != len || s->stamp.hash != inifile_hash(text, len))) {
+        /* the user saved it meanwhile: take their version first, never write over it */
+        free(text);
+        reload_file(lv, c->ini_path, now_ms);
+        text = fsio_read(NULL, c->ini_path, &len);
+        if (!text) {
+            s->nedits = 0;
+            return;
+        }
+    }
+    for (int i = 0; i < s->nedits; i++) {
+        const pending_edit *e = &s->edits[i];
+        const param *p = param_at(lv, scene, e->param);
+        if (!p)
+            continue;
+        size_t n = 0;
+        char *next;
+        if (e->has_key) {
+            next = inifile_set_key(text, len, p, e->key_time, e->v, INTERP_NONE, &n);
+        } else {
+            param tmp = *p;
+            memcpy(tmp.value, e->v, sizeof tmp.value);
+            next = inifile_set_value(text, len, &tmp, &n);
+        }
+        if (!next) {
+            diag_report(DIAG_WARNING, c->ini_path, 0, 0, "'%s' has no line to write its value into", p->name);
+            continue;
+        }
+        free(text);
+        text = next;
+        len = n;
+    }
+    s->nedits = 0;
+    if (inifile_write_atomic(c->ini_path, text, len) == 0) {
+        s->stamp = inifile_stamp_text(text, len);
+        if (lv->w)
+            watch_set_content(lv->w, c->ini_path, text, len); /* our own save is no change */
+    }
+    free(text);
+}
+
+void live_flush(live *lv)
+{
+    for (int i = 0; i < lv->nscenes; i++)
+        write_back(lv, i, lv->status.last_at_ms);
+}
+
+int live_update(live *lv, double now_ms)
+{
+    int reloaded = 0;
+    lv->nchanged = 0;
+    if (lv->w)
+        watch_poll(lv->w, on_change, lv);
+    for (int i = 0; i < lv->nchanged; i++) {
+        demo *before = lv->dm;
+        reloaded += reload_file(lv, lv->changed[i], now_ms);
+        if (lv->dm != before)
+            break; /* opened anew: the rest of the paths were read by the new demo */
+    }
+    for (int i = 0; i < lv->nscenes; i++)
+        if (lv->scenes[i].nedits && now_ms - lv->scenes[i].last_edit_ms >= LIVE_DEBOUNCE_MS)
+            write_back(lv, i, now_ms);
+    return reloaded;
+}
+
+int live_pending_writes(const live *lv)
+{
+    int n = 0;
+    for (int i = 0; i < lv->nscenes; i++)
+        n += lv->scenes[i].nedits;
+    return n;
+}

@@ -1,0 +1,57 @@
+/* live: a project kept live while its files are edited elsewhere: the demo, the
+ * directory watches, hot reload with the last good state kept, parameter edits
+ * applied at once, undone and redone, and written back to the .ini (debounced,
+ * atomic, never over the user's own edit). Everything the window does to a
+ * project goes through here, so it is tested headless. */
+#ifndef HL_LIVE_H
+#define HL_LIVE_H
+
+#include "demo.h"
+
+typedef struct live live;
+
+/* opens the project in root (a GL context must be current); NULL after reporting why */
+live *live_open(const char *root, int width, int height);
+void live_close(live *lv);
+demo *live_demo(live *lv);
+void live_resize(live *lv, int width, int height);
+
+/* Once per frame: drains file events, reloads what changed (one reload per file per
+ * frame however many saves arrived), and writes back edits that have been quiet for
+ * the debounce time. Logs "reload PATH ok 23.4 ms" or the errors on stderr.
+ * Returns the number of files reloaded. */
+int live_update(live *lv, double now_ms);
+
+/* A parameter edit from a widget or a controller: the picture changes at once, the
+ * edit is recorded for undo (merged while a gesture is open) and scheduled for
+ * write-back. With a track, the key under `time` (scene-local seconds, within half a
+ * frame) is edited, and where no key is that close one is added there; without a track
+ * the constant. */
+void live_set_param(live *lv, int scene, int param, const float v[3], float time, double now_ms);
+void live_begin_gesture(live *lv);
+void live_end_gesture(live *lv);
+int live_undo(live *lv, double now_ms);   /* 1 if something was undone */
+int live_redo(live *lv, double now_ms);
+/* write pending edits now (on quit) */
+void live_flush(live *lv);
+
+/* what the status panel shows */
+typedef struct live_status {
+    char last_file[256];       /* last file reloaded */
+    int last_ok;               /* it applied */
+    double last_ms;            /* how long the reload took */
+    double last_at_ms;         /* when (the now_ms of that live_update) */
+    int reloads, failures;
+} live_status;
+const live_status *live_get_status(const live *lv);
+
+/* the latest messages (errors, warnings, notes) for the window, oldest first;
+ * cleared for a file when it next reloads cleanly */
+int live_message_count(const live *lv);
+const char *live_message(const live *lv, int i);
+
+/* additions */
+/* edits applied but not yet written back (0 once live_flush or the debounce wrote them) */
+int live_pending_writes(const live *lv);
+
+#endif

@@ -1,0 +1,442 @@
+/* panels: the editor's parameter, timeline, status and messages panels, in C on
+ * top of ui.h. They read the project through live.h and change it only through
+ * live_set_param and the timeline, so everything they do is also undoable or a seek. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "panels.h"
+
+#define COL_ACCENT UI_RGBA(242, 166, 77, 255)
+#define COL_TEXT UI_RGBA(220, 220, 228, 255)
+#define COL_DIM UI_RGBA(130, 130, 150, 255)
+#define COL_ERROR UI_RGBA(255, 110, 100, 255)
+#define COL_WARN UI_RGBA(240, 200, 90, 255)
+#define COL_OK UI_RGBA(120, 220, 140, 255)
+
+void panels_init(panels *p, live *lv, timeline *tl)
+{
+    memset(p, 0, sizeof *p);
+    p->lv = lv;
+    p->tl = tl;
+    p->param = -1;
+    p->follow = 1;
+    p->shown_scene = -1;
+    p->renderer = "";
+    p->context_api = "";
+}
+
+panels_layout panels_layout_for(float width, float height, int overlay)
+{
+    panels_layout l;
+    float left = PANELS_LEFT_W, tl_h = PANELS_TIMELINE_H, msg_h = PANELS_MESSAGES_H, st_h = PANELS_STATUS_H;
+    if (left > width * 0.5f)
+        left = width * 0.5f;
+    if (tl_h + msg_h > height * 0.6f) { /* a small window keeps a picture */
+        tl_h = height * 0.35f;
+        msg_h = height * 0.25f;
+    }
+    if (st_h > (height - tl_h) * 0.5f)
+        st_h = (height - tl_h) * 0.5f;
+    float top_h = height - tl_h;
+    l.params = (ui_rect){ 0, 0, left, top_h - st_h };
+    l.status = (ui_rect){ 0, top_h - st_h, left, st_h };
+    l.messages = (ui_rect){ left, top_h - msg_h, width - left, msg_h };
+    l.timeline = (ui_rect){ 0, top_h, width, tl_h };
+    l.viewport = overlay ? (ui_rect){ 0, 0, width, height } : (ui_rect){ left, 0, width - left, top_h - msg_h };
+    if (l.viewport.w < 1)
+        l.viewport.w = 1;
+    if (l.viewport.h < 1)
+        l.viewport.h = 1;
+    return l;
+}
+
+ui_rect panels_fit(ui_rect r, int w, int h)
+{
+    if (w <= 0 || h <= 0)
+        return r;
+    float aspect = (float)w / (float)h, fw = r.w, fh = r.w / aspect;
+    if (fh > r.h) {
+        fh = r.h;
+        fw = r.h * aspect;
+    }
+    return (ui_rect){ r.x + (r.w - fw) * 0.5f, r.y + (r.h - fh) * 0.5f, fw, fh };
+}
+
+void panels_bars_beats(char *buf, int size, double t, double bpm)
+{
+    double beats = t * bpm / 60.0;
+    long b = (long)(beats + 1e-6);   /* a key exactly on a beat counts as that beat */
+    if (beats < 0)
+        b = 0;
+    snprintf(buf, (size_t)size, "%ld:%ld", b / 4 + 1, b % 4 + 1);
+}
+
+/* --- parameters */
+
+static int step_decimals(const param *p)
+{
+    float s = p->has_step ? p->step : (p->max - p->min) / 1000.0f;
+    int d = 0;
+    while (d < 4 && s < 0.999f) {
+        s *= 10.0f;
+        d++;
+    }
+    return d;
+}
+
+static void edit_param(panels *p, int scene, int idx, const float v[3], float local_t)
+{
+    if (!p->gesture) {
+        live_begin_gesture(p->lv);
+        p->gesture = 1;
+    }
+    live_set_param(p->lv, scene, idx, v, local_t, p->now_ms);
+    p->dirty = 1;
+}
+
+static void param_row(panels *p, scene_ctx *c, int scene, int idx, float local_t)
+{
+    const param *pm = &c->params.items[idx];
+    float v[3];
+    param_eval(pm, local_t, v);
+    int bits = 0, selected = p->scene == scene && p->param == idx;
+    ui_push_id(idx);
+    /* the name: click to show the parameter's keys on the timeline; tracks in the accent colour */
+    if (ui_selectable(pm->name, selected, PANELS_NAME_W, pm->nkeys ? COL_ACCENT : 0) & UI_CHANGED)
+        p->param = selected ? -1 : idx;
+    if (pm->nkeys) {
+        char tip[96];
+        snprintf(tip, sizeof tip, "a track of %d keys: an edit changes the key under the playhead", pm->nkeys);
+        ui_tooltip(tip);
+    }
+    ui_same_line();
+    ui_set_next_width(-1.0f);
+    switch (pm->type) {
+    case PARAM_FLOAT: {
+        char fmt[8];
+        snprintf(fmt, sizeof fmt, "%%.%df", step_decimals(pm));
+        bits = ui_slider_float("##v", &v[0], pm->min, pm->max, fmt);
+        break;
+    }
+    case PARAM_INT: {
+        int i = (int)floorf(v[0] + 0.5f);
+        bits = ui_slider_int("##v", &i, (int)pm->min, (int)pm->max);
+        v[0] = (float)i;
+        break;
+    }
+    case PARAM_BOOL: {
+        int b = v[0] > 0.5f;
+        bits = ui_checkbox("##v", &b);
+        v[0] = (float)b;
+        break;
+    }
+    case PARAM_VEC3: {
+        float speed = pm->has_step ? pm->step : (pm->max - pm->min) / 300.0f;
+        bits = ui_drag_float("##v", v, 3, speed > 0 ? speed : 0.01f, pm->min, pm->max, "%.2f");
+        break;
+    }
+    case PARAM_COLOR:
+        bits = ui_color_edit("##v", v);
+        break;
+    default:
+        ui_text_disabled(param_type_name(pm->type));
+        break;
+    }
+    ui_pop_id();
+    if (bits & (UI_ACTIVATED | UI_CHANGED)) {
+        p->scene = scene;
+        p->param = idx;
+    }
+    if (bits & UI_CHANGED)
+        edit_param(p, scene, idx, v, local_t);
+}
+
+void panels_params(panels *p, ui_rect r, int flags)
+{
+    demo *dm = live_demo(p->lv);
+    const project *pj = demo_project(dm);
+    int n = demo_scene_count(dm);
+    int under = project_scene_at(pj, (float)p->tl->t, NULL);
+    int select = -1;
+    if (p->follow && under != p->shown_scene && under >= 0)
+        select = under;
+    p->shown_scene = under;
+    if (ui_window_begin("Parameters", r, flags)) {
+        ui_checkbox("follow the playhead", &p->follow);
+        if (ui_tab_bar_begin("scenes")) {
+            for (int s = 0; s < n; s++) {
+                scene_ctx *c = demo_scene(dm, s);
+                if (!ui_tab_begin(c->name, s == select))
+                    continue;
+                if (p->scene != s) {
+                    p->scene = s;
+                    p->param = -1;
+                }
+                float local = (float)(p->tl->t - c->start);
+                local = local < 0 ? 0 : local > c->length ? c->length : local;
+                ui_child_begin("list", 0, 0, 0);
+                for (int i = 0; i < c->params.count; i++)
+                    param_row(p, c, s, i, local);
+                if (!c->params.count)
+                    ui_text_disabled("no parameters");
+                ui_child_end();
+                ui_tab_end();
+            }
+            ui_tab_bar_end();
+        }
+    }
+    ui_window_end();
+}
+
+void panels_end_frame(panels *p)
+{
+    if (p->gesture && !ui_any_item_active()) {
+        live_end_gesture(p->lv);
+        p->gesture = 0;
+    }
+}
+
+/* --- timeline */
+
+static double nice_step(double seconds_per_px, double min_px)
+{
+    static const double steps[] = { 0.05, 0.1, 0.25, 0.5, 1, 2, 5, 10, 15, 30, 60, 120, 300 };
+    for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++)
+        if (steps[i] / seconds_per_px >= min_px)
+            return steps[i];
+    return 600;
+}
+
+static void transport(panels *p, const project *pj)
+{
+    timeline *tl = p->tl;
+    if (ui_button("|<") & UI_CHANGED)
+        timeline_seek(tl, 0);
+    ui_tooltip("Home");
+    ui_same_line();
+    if (ui_button("<") & UI_CHANGED)
+        timeline_step(tl, -1);
+    ui_tooltip("one frame back (Left)");
+    ui_same_line();
+    if (ui_button(tl->playing ? "pause" : "play ") & UI_CHANGED)
+        timeline_toggle_play(tl);
+    ui_tooltip("Space");
+    ui_same_line();
+    if (ui_button(">") & UI_CHANGED)
+        timeline_step(tl, 1);
+    ui_tooltip("one frame on (Right)");
+    ui_same_line();
+    if (ui_button(">|") & UI_CHANGED)
+        timeline_seek(tl, tl->length);
+    ui_tooltip("End");
+    ui_same_line();
+    if (ui_button("loop scene") & UI_CHANGED)
+        timeline_loop_scene(tl, pj);
+    ui_tooltip("L; [ and ] set in and out, Shift+L clears");
+    ui_same_line();
+    float speed = (float)tl->speed;
+    ui_set_next_width(110);
+    if (ui_slider_float("##speed", &speed, 0.25f, 4.0f, "speed %.2fx") & UI_CHANGED)
+        timeline_set_speed(tl, speed);
+    ui_tooltip("+ and - double and halve it");
+    ui_same_line();
+    float local = 0;
+    int s = project_scene_at(pj, (float)tl->t, &local);
+    char bars[32] = "";
+    if (pj->tempo > 0) {
+        char bb[24];
+        panels_bars_beats(bb, sizeof bb, tl->t, pj->tempo);
+        snprintf(bars, sizeof bars, "  bar %s", bb);
+    }
+    char loop[64] = "";
+    if (tl->loop_on)
+        snprintf(loop, sizeof loop, "  loop %.2f-%.2f", tl->loop_in, tl->loop_out);
+    ui_text("%8.3f / %.1f s  frame %.0f%s   %s %.2f s%s", tl->t, tl->length, timeline_frame(tl), bars,
+            s >= 0 ? pj->scenes[s].name : "-", local, loop);
+}
+
+void panels_timeline(panels *p, ui_rect r, int flags)
+{
+    timeline *tl = p->tl;
+    const project *pj = demo_project(live_demo(p->lv));
+    p->scrubbing = 0;
+    if (!ui_window_begin("Timeline", r, flags | UI_WIN_NO_SCROLL)) {
+        ui_window_end();
+        return;
+    }
+    transport(p, pj);
+    ui_rect s = ui_content_region();
+    if (s.w < 10 || s.h < 10) {
+        ui_window_end();
+        return;
+    }
+    ui_invisible_button("strip", s.w, s.h);
+    int held = ui_item_active(), hover = ui_item_hovered();
+    double len = tl->length > 0 ? tl->length : 1;
+    if (!(p->view1 > p->view0)) {
+        p->view0 = 0;
+        p->view1 = len;
+    }
+    float mx, my;
+    ui_mouse_pos(&mx, &my);
+    /* the wheel zooms around the mouse; the whole demo is the widest view */
+    float wheel = hover ? ui_mouse_wheel() : 0;
+    if (wheel != 0) {
+        double at = p->view0 + (mx - s.x) / s.w * (p->view1 - p->view0);
+        double span = (p->view1 - p->view0) * (wheel > 0 ? 0.8 : 1.25);
+        if (span > len)
+            span = len;
+        if (span < 0.25)
+            span = 0.25;
+        p->view0 = at - (at - p->view0) / (p->view1 - p->view0) * span;
+        p->view1 = p->view0 + span;
+    }
+    double span = p->view1 - p->view0;
+    if (tl->playing && !held && (tl->t < p->view0 || tl->t > p->view1)) /* page along with the playhead */
+        p->view0 = tl->t - span * 0.1;
+    if (p->view0 < 0)
+        p->view0 = 0;
+    if (p->view0 + span > len)
+        p->view0 = len - span > 0 ? len - span : 0;
+    p->view1 = p->view0 + span;
+    double px_per_s = s.w / span;
+#define TX(t) (s.x + (float)(((t) - p->view0) * px_per_s))
+    if (held) {
+        double t = p->view0 + (mx - s.x) / px_per_s;
+        if (t != tl->t)
+            p->dirty = 1;
+        timeline_seek(tl, t);
+        p->scrubbing = 1;
+    }
+    float x1 = s.x + s.w, y1 = s.y + s.h, lh = ui_line_height();
+    float ruler_h = pj->tempo > 0 ? lh * 2 + 4 : lh + 4, keys_h = lh + 4;
+    float sc_y0 = s.y + ruler_h, sc_y1 = y1 - keys_h;
+    ui_clip_push(s.x, s.y, x1, y1);
+    ui_draw_rect(s.x, s.y, x1, y1, UI_RGBA(16, 16, 20, 255), 1);
+    /* scenes as named blocks */
+    for (int i = 0; i < pj->count; i++) {
+        const project_scene *ps = &pj->scenes[i];
+        float a = TX(ps->start), b = TX(ps->start + ps->length);
+        int cur = tl->t >= ps->start && tl->t < ps->start + ps->length;
+        uint32_t col = i % 2 ? UI_RGBA(52, 50, 78, 255) : UI_RGBA(44, 60, 78, 255);
+        if (cur)
+            col = i % 2 ? UI_RGBA(72, 66, 110, 255) : UI_RGBA(58, 82, 108, 255);
+        ui_draw_rect(a, sc_y0, b - 1, sc_y1, col, 1);
+        ui_clip_push(a, sc_y0, b - 1 > a ? b - 1 : a, sc_y1);
+        ui_draw_text((a > s.x ? a : s.x) + 5, sc_y0 + 3, COL_TEXT, ps->name); /* in view when zoomed */
+        ui_clip_pop();
+    }
+    /* the loop range */
+    if (tl->loop_on) {
+        float a = TX(tl->loop_in), b = TX(tl->loop_out);
+        ui_draw_rect(a, s.y, b, y1, UI_RGBA(242, 166, 77, 40), 1);
+        ui_draw_line(a, s.y, a, y1, UI_RGBA(242, 166, 77, 200), 2);
+        ui_draw_line(b, s.y, b, y1, UI_RGBA(242, 166, 77, 200), 2);
+    }
+    /* ruler: seconds, and bars when the song has a tempo */
+    double step = nice_step(1.0 / px_per_s, 56);
+    char buf[32];
+    for (double t = floor(p->view0 / step) * step; t <= p->view1 + 1e-9; t += step) {
+        float x = TX(t);
+        ui_draw_line(x, s.y, x, s.y + lh, COL_DIM, 1);
+        if (step >= 1)
+            snprintf(buf, sizeof buf, "%d:%02d", (int)(t + 0.5) / 60, (int)(t + 0.5) % 60);
+        else
+            snprintf(buf, sizeof buf, "%.2f", t);
+        ui_draw_text(x + 3, s.y, COL_DIM, buf);
+    }
+    if (pj->tempo > 0) {
+        double beat = 60.0 / pj->tempo, bar = beat * 4;
+        double bstep = bar;
+        while (bstep * px_per_s < 40)
+            bstep *= 2;
+        int show_beats = beat * px_per_s >= 8;
+        double first = floor(p->view0 / bar) * bar;
+        for (double t = first; t <= p->view1 + 1e-9; t += show_beats ? beat : bstep) {
+            float x = TX(t);
+            long bi = (long)(t / bar + 0.5);
+            int on_bar = fabs(t - bi * bar) < 1e-4;
+            float y = s.y + lh + 2;
+            ui_draw_line(x, y + (on_bar ? 0 : lh * 0.5f), x, y + lh, UI_RGBA(110, 100, 150, 255), 1);
+            if (on_bar && fabs(floor(t / bstep + 0.5) * bstep - t) < 1e-4) {
+                snprintf(buf, sizeof buf, "%ld", bi + 1);
+                ui_draw_text(x + 3, y, UI_RGBA(150, 140, 200, 255), buf);
+            }
+        }
+    }
+    /* keys of the selected parameter's track */
+    scene_ctx *c = p->param >= 0 && p->scene < demo_scene_count(live_demo(p->lv)) ? demo_scene(live_demo(p->lv), p->scene)
+                                                                                   : NULL;
+    float ky = sc_y1 + keys_h * 0.5f;
+    if (c && p->param < c->params.count) {
+        const param *pm = &c->params.items[p->param];
+        for (int k = 0; k < pm->nkeys; k++) {
+            float x = TX(c->start + pm->keys[k].time), d = keys_h * 0.35f;
+            uint32_t col = pm->keys[k].mode == INTERP_STEP     ? UI_RGBA(200, 200, 210, 255)
+                           : pm->keys[k].mode == INTERP_SMOOTH ? UI_RGBA(120, 210, 160, 255)
+                           : pm->keys[k].mode == INTERP_RAMP   ? UI_RGBA(230, 130, 200, 255)
+                                                               : COL_ACCENT;
+            ui_draw_triangle(x - d, ky, x, ky - d, x + d, ky, col);
+            ui_draw_triangle(x - d, ky, x + d, ky, x, ky + d, col);
+        }
+        char name[PARAM_NAME_MAX + 16];
+        snprintf(name, sizeof name, "%s%s", pm->name, pm->nkeys ? "" : " (constant)");
+        ui_draw_text(x1 - ui_text_width(name) - 6, sc_y1 + 2, COL_DIM, name);
+    } else {
+        ui_draw_text(s.x + 4, sc_y1 + 2, COL_DIM, "select a parameter to see its keys");
+    }
+    /* the playhead */
+    float px = TX(tl->t);
+    ui_draw_line(px, s.y, px, y1, UI_RGBA(255, 255, 255, 230), 2);
+    ui_draw_triangle(px - 6, s.y, px + 6, s.y, px, s.y + 8, UI_RGBA(255, 255, 255, 230));
+    ui_clip_pop();
+#undef TX
+    ui_window_end();
+}
+
+/* --- status and messages */
+
+void panels_status(panels *p, ui_rect r, int flags)
+{
+    if (ui_window_begin("Status", r, flags)) {
+        const live_status *st = live_get_status(p->lv);
+        ui_text("%.0f fps  %.1f ms a frame", p->fps, p->frame_ms);
+        ui_text("demo %dx%d in %.1f ms%s", p->render_w, p->render_h, p->render_ms, p->low_res ? " (scrub, low res)" : "");
+        ui_text_colored(COL_DIM, p->renderer);
+        if (st->reloads || st->failures) {
+            const char *file = strrchr(st->last_file, '/');
+            char line[320];
+            snprintf(line, sizeof line, "%s %s, %.1f ms, %.0f s ago", file ? file + 1 : st->last_file,
+                     st->last_ok ? "reloaded" : "failed", st->last_ms, (p->now_ms - st->last_at_ms) / 1000.0);
+            ui_text_colored(st->last_ok ? COL_OK : COL_ERROR, line);
+            ui_text("%d reloads, %d failed", st->reloads, st->failures);
+        } else {
+            ui_text_disabled("no reload yet: save a file to see one");
+        }
+        if (p->note[0])
+            ui_text_wrapped(p->note);
+    }
+    ui_window_end();
+}
+
+void panels_messages(panels *p, ui_rect r, int flags)
+{
+    int n = live_message_count(p->lv);
+    char title[48];
+    snprintf(title, sizeof title, "Messages (%d)###messages", n);
+    if (ui_window_begin(title, r, flags)) {
+        if (!n)
+            ui_text_disabled("no errors: edit a shader or a scene .ini and save it");
+        for (int i = 0; i < n; i++) {
+            const char *m = live_message(p->lv, i);
+            size_t rl = p->root ? strlen(p->root) : 0;
+            if (rl && !strncmp(m, p->root, rl) && m[rl] == '/')
+                m += rl + 1;
+            uint32_t col = strstr(m, "error:") ? COL_ERROR : strstr(m, "warning:") ? COL_WARN : COL_TEXT;
+            ui_push_id(i);
+            ui_text_colored(col, m);
+            ui_pop_id();
+        }
+    }
+    ui_window_end();
+}

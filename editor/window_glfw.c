@@ -1,0 +1,132 @@
+/* window_glfw: window.h on GLFW 3.3. Tries the platform's native context API
+ * (GLX on X11) first and GLFW's EGL context API second, both for 3.3 core. */
+#include <GLFW/glfw3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "window.h"
+
+#define WINDOW_KEYS 64
+
+struct window {
+    GLFWwindow *win;
+    struct { int key, mods, repeat; } keys[WINDOW_KEYS];
+    int head, count;
+};
+
+static void on_key(GLFWwindow *gw, int key, int scancode, int action, int mods)
+{
+    (void)scancode;
+    window *w = glfwGetWindowUserPointer(gw);
+    if (!w || action == GLFW_RELEASE || key == GLFW_KEY_UNKNOWN || w->count == WINDOW_KEYS)
+        return;
+    int i = (w->head + w->count++) % WINDOW_KEYS;
+    w->keys[i].key = key;
+    w->keys[i].mods = ((mods & GLFW_MOD_SHIFT) ? WINDOW_MOD_SHIFT : 0) | ((mods & GLFW_MOD_CONTROL) ? WINDOW_MOD_CTRL : 0) |
+                      ((mods & GLFW_MOD_ALT) ? WINDOW_MOD_ALT : 0);
+    w->keys[i].repeat = action == GLFW_REPEAT;
+}
+
+int window_next_key(window *w, int *key, int *mods, int *repeat)
+{
+    if (!w->count)
+        return 0;
+    *key = w->keys[w->head].key;
+    *mods = w->keys[w->head].mods;
+    *repeat = w->keys[w->head].repeat;
+    w->head = (w->head + 1) % WINDOW_KEYS;
+    w->count--;
+    return 1;
+}
+
+static const char *last_error = "unknown";
+static char error_buf[256];
+static const char *context_api = "native";
+
+static void on_error(int code, const char *text)
+{
+    (void)code;
+    snprintf(error_buf, sizeof error_buf, "%s", text ? text : "unknown");
+    last_error = error_buf;
+}
+
+int window_display_available(void)
+{
+    const char *x = getenv("DISPLAY"), *wl = getenv("WAYLAND_DISPLAY");
+    return (x && *x) || (wl && *wl);
+}
+
+static GLFWwindow *try_create(const window_desc *d, int api)
+{
+    glfwDefaultWindowHints();
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_CONTEXT_CREATION_API, api);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    glfwWindowHint(GLFW_DEPTH_BITS, 0);   /* the demo draws into its own framebuffer */
+    glfwWindowHint(GLFW_STENCIL_BITS, 0);
+    return glfwCreateWindow(d->width > 0 ? d->width : 1280, d->height > 0 ? d->height : 720,
+                            d->title ? d->title : "hotloop", NULL, NULL);
+}
+
+window *window_create(const window_desc *d)
+{
+    glfwSetErrorCallback(on_error);
+    if (!glfwInit()) {
+        fprintf(stderr, "hotloop: error: cannot open a window: %s\n", last_error);
+        return NULL;
+    }
+    window *w = calloc(1, sizeof *w);
+    if (!w) {
+        glfwTerminate();
+        return NULL;
+    }
+    w->win = try_create(d, GLFW_NATIVE_CONTEXT_API);
+    context_api = "GLX";
+    if (!w->win) {
+        w->win = try_create(d, GLFW_EGL_CONTEXT_API);
+        context_api = "EGL";
+    }
+    if (!w->win) {
+        fprintf(stderr, "hotloop: error: cannot create an OpenGL 3.3 core window: %s\n", last_error);
+        free(w);
+        glfwTerminate();
+        return NULL;
+    }
+    glfwSetWindowUserPointer(w->win, w);
+    glfwSetKeyCallback(w->win, on_key);
+    glfwMakeContextCurrent(w->win);
+    glfwSwapInterval(d->no_vsync ? 0 : 1);
+    return w;
+}
+
+void window_destroy(window *w)
+{
+    if (!w)
+        return;
+    glfwDestroyWindow(w->win);
+    free(w);
+    glfwTerminate();
+}
+
+void *window_native(window *w) { return w->win; }
+void *window_proc(const char *name) { return (void *)glfwGetProcAddress(name); }
+const char *window_api(void) { return context_api; }
+
+void window_poll(window *w, double wait_s)
+{
+    (void)w;
+    if (wait_s > 0)
+        glfwWaitEventsTimeout(wait_s);
+    else
+        glfwPollEvents();
+}
+
+int window_should_close(window *w) { return glfwWindowShouldClose(w->win); }
+void window_set_title(window *w, const char *title) { glfwSetWindowTitle(w->win, title); }
+void window_framebuffer_size(window *w, int *width, int *height) { glfwGetFramebufferSize(w->win, width, height); }
+void window_size(window *w, int *width, int *height) { glfwGetWindowSize(w->win, width, height); }
+void window_swap(window *w) { glfwSwapBuffers(w->win); }
+void window_wake(void) { glfwPostEmptyEvent(); }
