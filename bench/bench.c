@@ -44,7 +44,10 @@ static void frames_at(int w, int h, int samples)
         double ms[8], worst = 0;
         frame(o, dm, c->start + 2.0f); /* first draw JITs the shaders */
         for (int k = 0; k < 8; k++) {
+            /* a playing frame: the one after t, so a simulation is one step ahead, not a seek */
             float t = c->start + 2.0f + (c->length - 4.0f) * (float)k / 7.0f;
+            frame(o, dm, t);
+            t += 1.0f / 60.0f;
             double t0 = clock_ms();
             frame(o, dm, t);
             ms[k] = clock_ms() - t0;
@@ -85,28 +88,36 @@ int main(void)
 
     /* worst-case seek: the physics scene re-simulates from its nearest checkpoint.
      * Cold: a fresh demo jumps to the scene's end; warm: scrubbing back and forth. */
-    printf("\nseek (640x360 frame included)\n");
+    printf("\nseek: a jump to a far time, 640x360 frame included (times visited once before, so\n"
+           "llvmpipe's shader variants are compiled; median frame at rest for comparison)\n");
     for (int i = 0; i < demo_scene_count(dm); i++) {
         scene_ctx *c = demo_scene(dm, i);
-        frame(o, dm, c->start + 1.0f);
-        double worst = 0;
+        float times[12];
+        for (int k = 0; k < 12; k++)
+            times[k] = c->start + c->length * (k % 2 ? 0.97f - 0.05f * k : 0.05f * k + 0.03f);
+        for (int k = 0; k < 12; k++)
+            frame(o, dm, times[k]);
+        double worst = 0, rest[12];
         for (int k = 0; k < 12; k++) {
-            float t = c->start + c->length * (k % 2 ? 0.97f - 0.05f * k : 0.05f * k + 0.03f);
             double s0 = clock_ms();
-            frame(o, dm, t);
+            frame(o, dm, times[11 - k]);
             double ms = clock_ms() - s0;
             if (ms > worst)
                 worst = ms;
+            s0 = clock_ms();
+            frame(o, dm, times[11 - k]); /* the same time again: no seek */
+            rest[k] = clock_ms() - s0;
         }
-        printf("  %-10s worst scrub jump %7.1f ms\n", c->name, worst);
+        printf("  %-10s worst jump %7.1f ms   frame at rest %6.1f ms\n", c->name, worst, median(rest, 12));
     }
     demo_close(dm);
     t0 = clock_ms();
     dm = demo_open(&d);
     double reopen = clock_ms() - t0;
     t0 = clock_ms();
-    frame(o, dm, demo_length(dm) * 0.74f); /* deep into the physics scene, no checkpoints yet */
-    printf("  cold jump deep into physics (nothing cached): %.1f ms (after %.0f ms to open)\n", clock_ms() - t0, reopen);
+    frame(o, dm, demo_length(dm) * 0.74f); /* deep into the physics scene, first frame after opening */
+    printf("  first frame deep into physics after opening: %.1f ms (opening took %.0f ms, simulating the\n"
+           "  physics scene once to lay its checkpoints)\n", clock_ms() - t0, reopen);
     demo_close(dm);
     offscreen_destroy(o);
 

@@ -212,10 +212,15 @@ static int init(scene_ctx *c)
         .step = world_step,
         .user = c,
         .dt = SIM_DT,
-        .max_steps = (int)(SIM_LENGTH / SIM_DT) + 1,
-        .checkpoint_every = 60,
+        .max_steps = (int)(c->length / SIM_DT) + 1,
+        .checkpoint_every = 30,
     });
-    return s->sim ? 0 : -1;
+    if (!s->sim)
+        return -1;
+    /* run the whole scene once so every checkpoint exists: any later seek then costs
+     * at most 30 steps (~8 ms) instead of a re-simulation from the start */
+    sim_seek(s->sim, (int)(c->length / SIM_DT) + 1);
+    return 0;
 }
 
 /* what one pass draws: the real scene (mirror = 0) or its reflection in the floor */
