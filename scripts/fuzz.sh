@@ -22,6 +22,8 @@ for src in tests/fuzz_*.c; do
                         editor/inifile.c editor/fsio.c" ;;
         fuzz_shaderlog) seeds="tests/data/*.log tests/data/*.txt tests/data/*.frag"
                   srcs="engine/shader.c engine/diag.c engine/hlmath.c" ;;
+        fuzz_minify) seeds="shaders/*.vert shaders/*.frag shaders/*.geom shaders/*.glsl tests/data/*.frag"
+                  srcs="editor/minify.c engine/diag.c" ;;
         *) seeds="" srcs="engine/*.c" ;;
     esac
     for s in $seeds; do [ -f "$s" ] && cp "$s" "$corpus/"; done
