@@ -10,7 +10,8 @@ CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wshadow -Wno-unused-parameter $(WER
 CXXFLAGS += -std=c++11 $(OPT) -g -Wall -Wextra $(WERROR) -Iengine -Ieditor -MMD -MP
 LDLIBS  += -lEGL -lOpenGL -linih -lm
 # the editor window: GLFW and Dear ImGui (pkg-config runs at link time, after deps.sh)
-UI_LIBS  = $(shell pkg-config --libs imgui glfw3) -lstdc++
+# controllers: ALSA sequencer (MIDI), hidapi (HID), liblo (OSC)
+UI_LIBS  = $(shell pkg-config --libs imgui glfw3 alsa hidapi-hidraw liblo) -lstdc++
 UI_CFLAGS = $(shell pkg-config --cflags imgui glfw3)
 
 ifeq ($(SAN),1)

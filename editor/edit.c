@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "clock.h"
+#include "controls.h"
 #include "edit.h"
 #include "fsio.h"
 #include "gl.h"
@@ -111,6 +112,7 @@ static void screenshot(const target *t, const char *root, double time, char *not
 typedef struct editor {
     window *win;
     live *lv;
+    controls *ctl;            /* MIDI, HID and OSC knobs */
     timeline tl;
     panels pn;
     target rt;
@@ -161,6 +163,7 @@ static void key(editor *e, int k, int mods, int repeat)
     case GLFW_KEY_MINUS: case GLFW_KEY_KP_SUBTRACT: timeline_set_speed(tl, tl->speed * 0.5); break;
     case GLFW_KEY_TAB: if (!repeat) pn->overlay = !pn->overlay; break;
     case GLFW_KEY_F12: if (!repeat) e->shot = 1; break;
+    case GLFW_KEY_R: if (!repeat) controls_set_record(e->ctl, !controls_record(e->ctl)); break;
     default: break;
     }
     if (tl->t != before)
@@ -216,6 +219,8 @@ static int start(editor *e, const edit_opts *o)
     e->tl.playing = !o->paused;
     panels_init(&e->pn, e->lv, &e->tl);
     e->pn.root = o->project;
+    e->ctl = controls_open_live(e->lv, &e->tl, o->project, o->controls);
+    e->pn.ctl = e->ctl;
     const GLubyte *r = gl.GetString(GL_RENDERER);
     static char renderer[160];
     snprintf(renderer, sizeof renderer, "%s (%s)", r ? (const char *)r : "unknown renderer", window_api());
@@ -248,6 +253,8 @@ static void frame(editor *e, double now, double dt, int *first)
     timeline *tl = &e->tl;
     pn->now_ms = now;
     if (live_update(e->lv, now) > 0)
+        pn->dirty = 1;
+    if (controls_update_live(e->ctl, now) > 0)
         pn->dirty = 1;
     demo *dm = live_demo(e->lv);
     if ((double)demo_length(dm) != tl->length) {
@@ -354,11 +361,14 @@ int edit_run(const edit_opts *o)
                 fps_n = 0;
             }
         }
+        controls_free(e->ctl);
+        e->ctl = NULL;
         live_flush(e->lv);
         rc = 0;
         if (quit_signal)
             fprintf(stderr, "hotloop: %s: quitting\n", quit_signal == SIGINT ? "interrupted" : "terminated");
     }
+    controls_free(e->ctl);
     target_free(&e->rt);
     if (e->lv)
         live_close(e->lv);

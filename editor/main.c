@@ -6,6 +6,7 @@
 #include <string.h>
 #include "demo.h"
 #include "diag.h"
+#include "controls.h"
 #include "edit.h"
 #include "fsio.h"
 #include "image.h"
@@ -21,9 +22,14 @@ static const char usage[] =
     "\n"
     "commands:\n"
     "  edit [DIR] [--size WxH] [--time T] [--loop A:B] [--paused]\n"
+    "       [--midi-raw PATH] [--hid-raw PATH:SIZE] [--osc-port [ADDR:]N] [--no-osc] [--no-midi] [--no-hid]\n"
     "                       the live editor window on the project in DIR (default: the bundled demo):\n"
     "                       the picture is WxH (default 640x360, its aspect kept), playing from T\n"
-    "                       (or paused there), looping A..B seconds; needs a display (X11 or Wayland)\n"
+    "                       (or paused there), looping A..B seconds; needs a display (X11 or Wayland).\n"
+    "                       Knobs (docs/controllers.md): MIDI from the ALSA sequencer and raw bytes\n"
+    "                       from PATH (a FIFO or /dev/snd/midiC*D*), HID through hidapi and fixed-size\n"
+    "                       reports from PATH (a FIFO or /dev/hidraw*), OSC /param/NAME f on UDP\n"
+    "                       127.0.0.1:9000 (ADDR:N to change); --no-* leaves an input out\n"
     "  render [--project DIR] --time T [--size WxH] [--samples N] --out FILE.png\n"
     "  render [--project DIR] --from A --to B --fps N [--size WxH] [--samples N] --out DIR/\n"
     "                       one frame, or a sequence DIR/frame_00000.png ... (progress on stderr)\n"
@@ -278,9 +284,45 @@ static int cmd_sheet(opts *o)
 static int cmd_edit(int argc, char **argv)
 {
     edit_opts e = { .width = 640, .height = 360 };
+    static controls_opts co;
+    static char osc_addr[64];
+    e.controls = &co;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--size")) {
+        if (!strcmp(a, "--midi-raw") || !strcmp(a, "--hid-raw")) {
+            if (!v || !*v)
+                return bad_usage("%s needs a path", a);
+            if (a[2] == 'h') {
+                const char *colon = strrchr(v, ':');
+                char *end = NULL;
+                long size = colon ? strtol(colon + 1, &end, 10) : 0;
+                if (!colon || colon == v || end == colon + 1 || *end || size < 1 || size > 1024)
+                    return bad_usage("--hid-raw wants PATH:REPORT_SIZE (1..1024 bytes), got '%s'", v);
+                co.hid_raw = v;
+            } else {
+                co.midi_raw = v;
+            }
+            i++;
+        } else if (!strcmp(a, "--osc-port")) {
+            const char *colon = v ? strrchr(v, ':') : NULL, *port = colon ? colon + 1 : v;
+            double n;
+            if (!v || parse_num(port, &n) || n < 1 || n > 65535 || n != (int)n ||
+                (colon && (size_t)(colon - v) >= sizeof osc_addr))
+                return bad_usage("--osc-port wants a UDP port 1..65535, or ADDR:PORT, got '%s'", v ? v : "");
+            co.osc_port = (int)n;
+            if (colon) {
+                memcpy(osc_addr, v, (size_t)(colon - v));
+                osc_addr[colon - v] = '\0';
+                co.osc_addr = osc_addr;
+            }
+            i++;
+        } else if (!strcmp(a, "--no-osc")) {
+            co.osc_port = -1;
+        } else if (!strcmp(a, "--no-midi")) {
+            co.no_midi = 1;
+        } else if (!strcmp(a, "--no-hid")) {
+            co.no_hid = 1;
+        } else if (!strcmp(a, "--size")) {
             if (!v || sscanf(v, "%dx%d", &e.width, &e.height) != 2 || e.width < 16 || e.height < 16 ||
                 e.width > 8192 || e.height > 8192)
                 return bad_usage("--size wants WxH (e.g. 640x360), got '%s'", v ? v : "");

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include "controls.h"
 #include "panels.h"
 
 #define COL_ACCENT UI_RGBA(242, 166, 77, 255)
@@ -110,6 +111,25 @@ static void param_row(panels *p, scene_ctx *c, int scene, int idx, float local_t
         ui_tooltip(tip);
     }
     ui_same_line();
+    if (p->ctl) { /* the control mapped to it; click to learn one, click again to unmap */
+        char label[48], lrn[80], me[80];
+        snprintf(me, sizeof me, "%s.%s", c->name, pm->name);
+        int learning = !strcmp(controls_learning(p->ctl, lrn, sizeof lrn), me);
+        controls_label(p->ctl, c->name, pm->name, label, sizeof label);
+        char text[64];
+        snprintf(text, sizeof text, "%s##ctl", learning ? "learn.." : label[0] ? label : "-");
+        if (ui_selectable(text, learning, 52, learning ? COL_WARN : label[0] ? COL_OK : COL_DIM) & UI_CHANGED) {
+            if (learning) {
+                controls_learn_cancel(p->ctl);
+                controls_remove_target(p->ctl, c->name, pm->name);
+            } else {
+                controls_learn(p->ctl, c->name, pm->name, p->now_ms);
+            }
+        }
+        ui_tooltip(learning ? "move a knob, fader or key to map it; click again to remove the mapping"
+                            : "click, then move a control to map it (MIDI, HID or OSC)");
+        ui_same_line();
+    }
     ui_set_next_width(-1.0f);
     switch (pm->type) {
     case PARAM_FLOAT: {
@@ -163,6 +183,11 @@ void panels_params(panels *p, ui_rect r, int flags)
     p->shown_scene = under;
     if (ui_window_begin("Parameters", r, flags)) {
         ui_checkbox("follow the playhead", &p->follow);
+        if (p->ctl) {
+            char st[256];
+            ui_text_colored(controls_record(p->ctl) ? COL_ERROR : COL_DIM, controls_status(p->ctl, st, sizeof st));
+            ui_tooltip("controllers; R arms recording: knob moves while playing write keys");
+        }
         if (ui_tab_bar_begin("scenes")) {
             for (int s = 0; s < n; s++) {
                 scene_ctx *c = demo_scene(dm, s);

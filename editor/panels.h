@@ -29,6 +29,7 @@ typedef struct panels {
     const char *renderer, *context_api;
     int overlay;              /* panels over a full-window demo */
     char note[512];           /* the editor's last log line (screenshots, undo) */
+    struct controls *ctl;     /* knobs: the learn button and mapping label beside each slider; may be NULL */
 } panels;
 
 typedef struct panels_layout {

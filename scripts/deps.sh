@@ -11,7 +11,9 @@ packages=(
     libstb-dev           # stb_image_write for PNG output
     glslang-tools        # glslangValidator checks every shader
     g++ libglfw3-dev libimgui-dev   # the editor window: GLFW + Dear ImGui (one C++ file)
+    libasound2-dev libhidapi-dev liblo-dev   # controllers: MIDI (ALSA sequencer), HID, OSC
     clang libclang-rt-14-dev        # libFuzzer for the parsers' fuzz targets
+    python3                         # the controller test sends an OSC packet
     xvfb x11-apps imagemagick xdotool   # the editor's window test runs under Xvfb
 )
 

@@ -24,6 +24,8 @@ for src in tests/fuzz_*.c; do
                   srcs="engine/shader.c engine/diag.c engine/hlmath.c" ;;
         fuzz_minify) seeds="shaders/*.vert shaders/*.frag shaders/*.geom shaders/*.glsl tests/data/*.frag"
                   srcs="editor/minify.c engine/diag.c" ;;
+        fuzz_midi) seeds="" srcs="editor/midi_parse.c" ;;
+        fuzz_hid) seeds="" srcs="editor/hid_learn.c" ;;
         *) seeds="" srcs="engine/*.c" ;;
     esac
     for s in $seeds; do [ -f "$s" ] && cp "$s" "$corpus/"; done
