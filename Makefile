@@ -8,11 +8,14 @@ WERROR  ?= $(if $(CI),-Werror,)
 CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
            -fno-math-errno -D_POSIX_C_SOURCE=200809L -Iengine -Ieditor -I. -MMD -MP
 CXXFLAGS += -std=c++11 $(OPT) -g -Wall -Wextra $(WERROR) -Iengine -Ieditor -MMD -MP
-LDLIBS  += -lEGL -lOpenGL -linih -lm
+LDLIBS  += -lEGL -lOpenGL -linih -lm -pthread
 # the editor window: GLFW and Dear ImGui (pkg-config runs at link time, after deps.sh)
 # controllers: ALSA sequencer (MIDI), hidapi (HID), liblo (OSC)
 UI_LIBS  = $(shell pkg-config --libs imgui glfw3 alsa hidapi-hidraw liblo) -lstdc++
 UI_CFLAGS = $(shell pkg-config --cflags imgui glfw3)
+# Standard MIDI File import (libsmf, whose header needs glib's include path)
+SMF_CFLAGS = $(shell pkg-config --cflags smf)
+LDLIBS  += $(shell pkg-config --libs smf 2>/dev/null || echo -lsmf -lglib-2.0)
 
 ifeq ($(SAN),1)
 CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
@@ -41,6 +44,8 @@ deps $(DEPS_OK): scripts/deps.sh
 $(BUILD)/%.o: %.c | $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/editor/midi_import.o: CFLAGS += $(SMF_CFLAGS)
 
 $(BUILD)/%.o: %.cpp | $(DEPS_OK)
 	@mkdir -p $(dir $@)
@@ -83,8 +88,9 @@ fuzz: $(DEPS_OK)
 	@scripts/fuzz.sh $(FUZZ_SECONDS)
 
 # Regenerate the golden images on purpose (look at them before committing).
-golden: all $(BUILD)/tests/test_render
+golden: all $(BUILD)/tests/test_render $(BUILD)/tests/test_synth
 	HOTLOOP_GOLDEN_UPDATE=1 $(BUILD)/tests/test_render
+	HOTLOOP_GOLDEN_UPDATE=1 $(BUILD)/tests/test_synth
 
 # Figures, not pass/fail: milliseconds per frame, seek and compile times (docs/perf.md).
 BENCHES := $(patsubst bench/%.c,$(BUILD)/bench/%,$(wildcard bench/*.c))

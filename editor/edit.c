@@ -8,6 +8,10 @@
 #include <string.h>
 #include "clock.h"
 #include "controls.h"
+#include "audio.h"
+#include "synth.h"
+#include "watch.h"
+#include "diag.h"
 #include "edit.h"
 #include "fsio.h"
 #include "gl.h"
@@ -112,6 +116,14 @@ static void screenshot(const target *t, const char *root, double time, char *not
 typedef struct editor {
     window *win;
     live *lv;
+    soundtrack st;            /* the song, rendered; empty when the project has none */
+    char song_path[512];
+    audio *au;                /* NULL: no sound device, the wall clock runs */
+    int au_on;                /* audio is playing */
+    double au_t;              /* the playhead as audio left it last frame */
+    double au_clock;          /* the audio clock then, in timeline seconds */
+    double au_t0;             /* where the sound started: timeline time ... */
+    int au_frame0;            /* ... and song frame */
     controls *ctl;            /* MIDI, HID and OSC knobs */
     timeline tl;
     panels pn;
@@ -179,6 +191,117 @@ static void keys(editor *e)
             key(e, k, mods, repeat);
 }
 
+/* the song changed on disk: stop the sound (it reads the samples), reload, and let
+ * the next frame start it again where the playhead is */
+static int song_changed(void *user, const char *path, double *ms)
+{
+    editor *e = user;
+    if (strcmp(path, e->song_path))
+        return -1;
+    if (e->au && e->au_on) {
+        audio_stop(e->au);
+        e->au_on = 0;
+    }
+    double t0 = clock_ms();
+    int errors = e->st.samples ? soundtrack_reload(&e->st, path) : (soundtrack_load(&e->st, path) ? 1 : 0);
+    *ms = clock_ms() - t0;
+    return errors;
+}
+
+static void open_song(editor *e, const char *root, const project *p)
+{
+    if (!p->song[0])
+        return;
+    snprintf(e->song_path, sizeof e->song_path, "%s%s%s", strcmp(root, ".") ? root : "", strcmp(root, ".") ? "/" : "",
+             p->song);
+    live_set_file_hook(e->lv, song_changed, e);
+    if (soundtrack_load(&e->st, e->song_path))
+        fprintf(stderr, "hotloop: the song has errors: playing without music until it is fixed\n");
+    else
+        fprintf(stderr, "hotloop: song %s, %.1f s, rendered in %.0f ms\n", e->song_path, soundtrack_seconds(&e->st),
+                e->st.render_ms);
+    if (!e->o->no_audio)
+        e->au = audio_open(NULL);
+}
+
+/* The project does not open (a broken file at start-up): show why, watch its files,
+ * and open it as soon as a save fixes it. -1 when the user quits instead. */
+typedef struct pending_msgs { char line[16][300]; int n; } pending_msgs;
+
+static void pending_observe(void *user, diag_level level, const char *line)
+{
+    pending_msgs *m = user;
+    if (level == DIAG_NOTE)
+        return;
+    for (int i = 0; i < m->n; i++)
+        if (!strcmp(m->line[i], line))
+            return; /* a shader shared by several programs fails once for each */
+    if (m->n == 16)
+        memmove(m->line[0], m->line[1], sizeof m->line[0] * 15), m->n--;
+    snprintf(m->line[m->n++], sizeof m->line[0], "%s", line);
+}
+
+static void pending_change(void *user, const char *path)
+{
+    (void)path;
+    *(int *)user = 1;
+}
+
+static pending_msgs g_pending;
+
+static int wait_for_project(editor *e, const edit_opts *o, int pw, int ph)
+{
+    pending_msgs *msgs = &g_pending;
+    static const char *const dirs[] = { "", "/shaders", "/scenes" };
+    watch *w = watch_open();
+    for (int i = 0; w && i < 3; i++) {
+        char dir[4200];
+        snprintf(dir, sizeof dir, "%s%s", o->project, dirs[i]);
+        watch_add_dir(w, dir);
+    }
+    fprintf(stderr, "hotloop: the project in '%s' does not open: fix the files above and save, the window "
+                    "retries\n", o->project);
+    while (!e->lv) {
+        if (quit_signal || window_should_close(e->win)) {
+            watch_close(w);
+            return -1;
+        }
+        window_poll(e->win, 0.1);
+        int changed = 0;
+        if (w)
+            watch_poll(w, pending_change, &changed);
+        if (changed) {
+            msgs->n = 0;
+            diag_set_observer(pending_observe, msgs);
+            e->lv = live_open(o->project, pw, ph);
+            diag_set_observer(NULL, NULL);
+            if (e->lv)
+                break;
+        }
+        int ww, wh, fw, fh;
+        window_size(e->win, &ww, &wh);
+        window_framebuffer_size(e->win, &fw, &fh);
+        ui_frame_begin();
+        if (ui_window_begin("hotloop: the project does not open", (ui_rect){ 0, 0, (float)ww, (float)wh },
+                            UI_WIN_FIXED)) {
+            ui_text_wrapped("Fix these and save: the project opens as soon as it can.");
+            ui_separator();
+            for (int i = 0; i < msgs->n; i++)
+                ui_text_colored(UI_RGBA(255, 110, 100, 255), msgs->line[i]);
+        }
+        ui_window_end();
+        gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+        gl.Viewport(0, 0, fw, fh);
+        gl.ClearColor(0.05f, 0.05f, 0.06f, 1.0f);
+        gl.Clear(GL_COLOR_BUFFER_BIT);
+        ui_render();
+        window_swap(e->win);
+    }
+    watch_close(w);
+    fprintf(stderr, "hotloop: the project opens now\n");
+    return 0;
+}
+
 static int start(editor *e, const edit_opts *o)
 {
     int pw = o->width > 0 ? o->width : 640, ph = o->height > 0 ? o->height : 360;
@@ -197,11 +320,11 @@ static int start(editor *e, const edit_opts *o)
         return -1;
     }
     e->ui_ok = 1;
+    diag_set_observer(pending_observe, &g_pending); /* kept for the window if the project does not open */
     e->lv = live_open(o->project, pw, ph);
-    if (!e->lv) {
-        fprintf(stderr, "hotloop: error: cannot open the project in '%s'\n", o->project);
+    diag_set_observer(NULL, NULL);
+    if (!e->lv && wait_for_project(e, o, pw, ph))
         return -1;
-    }
     demo *dm = live_demo(e->lv);
     timeline_init(&e->tl, demo_length(dm));
     if (o->has_time)
@@ -219,6 +342,7 @@ static int start(editor *e, const edit_opts *o)
     e->tl.playing = !o->paused;
     panels_init(&e->pn, e->lv, &e->tl);
     e->pn.root = o->project;
+    open_song(e, o->project, demo_project(dm));
     e->ctl = controls_open_live(e->lv, &e->tl, o->project, o->controls);
     e->pn.ctl = e->ctl;
     const GLubyte *r = gl.GetString(GL_RENDERER);
@@ -229,6 +353,45 @@ static int start(editor *e, const edit_opts *o)
     snprintf(title, sizeof title, "hotloop - %s - %s", demo_project(dm)->name, o->project);
     window_set_title(e->win, title);
     return 0;
+}
+
+/* While playing at normal speed the audio clock drives the playhead; anything else
+ * that moves the playhead (a seek, a loop, a key) restarts the sound there. At other
+ * speeds, paused, or without a sound device, the wall clock runs and the sound is off. */
+static void advance(editor *e, double dt)
+{
+    timeline *tl = &e->tl;
+    int want = e->au && e->st.samples && tl->playing && tl->speed == 1.0 && !e->pn.scrubbing;
+    if (!want) {
+        if (e->au_on) {
+            audio_stop(e->au);
+            e->au_on = 0;
+        }
+        if (!e->pn.scrubbing)
+            timeline_advance(tl, dt);
+        return;
+    }
+    if (!e->au_on || tl->t != e->au_t) {
+        e->au_frame0 = (int)(tl->t * SYNTH_RATE + 0.5);
+        audio_play(e->au, &e->st, e->au_frame0);
+        e->au_on = 1;
+        e->au_t = e->au_t0 = e->au_clock = tl->t;
+        return;
+    }
+    /* the audio clock in the timeline's units: seconds since the play began, added to
+     * where it began (so frame rounding never moves the playhead back) */
+    int pos = audio_position(e->au);
+    double now = pos >= e->au_frame0 ? e->au_t0 + (double)(pos - e->au_frame0) / SYNTH_RATE : e->au_clock;
+    double step = now > e->au_clock ? now - e->au_clock : 0.0, before = tl->t;
+    timeline_advance(tl, step);
+    e->au_clock = now;
+    if (tl->t < before) {
+        /* the loop wrapped: the sound jumps with it */
+        e->au_frame0 = (int)(tl->t * SYNTH_RATE + 0.5);
+        audio_play(e->au, &e->st, e->au_frame0);
+        e->au_t0 = e->au_clock = tl->t;
+    }
+    e->au_t = tl->t;
 }
 
 /* the demo's picture: where it goes on screen, in framebuffer pixels (GL's y up) */
@@ -263,8 +426,7 @@ static void frame(editor *e, double now, double dt, int *first)
         pn->dirty = 1;
     }
     double before = tl->t;
-    if (!pn->scrubbing)
-        timeline_advance(tl, dt);
+    advance(e, dt);
     if (tl->t != before)
         pn->dirty = 1;
 
@@ -369,6 +531,8 @@ int edit_run(const edit_opts *o)
             fprintf(stderr, "hotloop: %s: quitting\n", quit_signal == SIGINT ? "interrupted" : "terminated");
     }
     controls_free(e->ctl);
+    audio_close(e->au);
+    soundtrack_free(&e->st);
     target_free(&e->rt);
     if (e->lv)
         live_close(e->lv);

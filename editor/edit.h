@@ -12,6 +12,7 @@ typedef struct edit_opts {
     double loop_in, loop_out; /* ... looping this range when has_loop */
     int has_loop;
     int paused;               /* start paused rather than playing */
+    int no_audio;             /* --no-audio: never open a sound device */
     const struct controls_opts *controls; /* MIDI, HID and OSC inputs (controls.h); NULL: defaults */
 } edit_opts;
 

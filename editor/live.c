@@ -42,6 +42,8 @@ typedef struct live_msg {
 struct live {
     demo *dm;
     watch *w;
+    live_file_fn file_hook;
+    void *file_hook_user;
     char root[256];
     int width, height;
     live_scene *scenes;
@@ -388,6 +390,13 @@ static int reload_file(live *lv, const char *path, double now_ms)
     lv->tag = path;
     demo_reload r;
     int ours = demo_file_changed(lv->dm, path, &r);
+    if (!ours && lv->file_hook) {
+        /* a file the demo does not know (the song): the host's */
+        memset(&r, 0, sizeof r);
+        int errors = lv->file_hook(lv->file_hook_user, path, &r.ms);
+        ours = errors >= 0;
+        r.params_failed = errors > 0;
+    }
     if (!ours) {
         lv->tag = NULL;
         free(text);
@@ -493,6 +502,12 @@ void live_flush(live *lv)
 {
     for (int i = 0; i < lv->nscenes; i++)
         write_back(lv, i, lv->status.last_at_ms);
+}
+
+void live_set_file_hook(live *lv, live_file_fn fn, void *user)
+{
+    lv->file_hook = fn;
+    lv->file_hook_user = user;
 }
 
 int live_update(live *lv, double now_ms)

@@ -32,6 +32,13 @@ void live_begin_gesture(live *lv);
 void live_end_gesture(live *lv);
 int live_undo(live *lv, double now_ms);   /* 1 if something was undone */
 int live_redo(live *lv, double now_ms);
+/* Files of the project that the demo does not read itself (the soundtrack): the
+ * hook is called once per changed file and returns -1 when the file is not its,
+ * else the number of errors (0: applied), with the time it took in *ms. Reloads
+ * through it are logged and shown in the status like the others. */
+typedef int (*live_file_fn)(void *user, const char *path, double *ms);
+void live_set_file_hook(live *lv, live_file_fn fn, void *user);
+
 /* write pending edits now (on quit) */
 void live_flush(live *lv);
 

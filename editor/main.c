@@ -10,8 +10,11 @@
 #include "edit.h"
 #include "fsio.h"
 #include "image.h"
+#include "midi_import.h"
 #include "offscreen.h"
 #include "shader.h"
+#include "soundtrack.h"
+#include "synth.h"
 
 #define HL_VERSION "0.1.0"
 
@@ -21,7 +24,7 @@ static const char usage[] =
     "usage: hotloop COMMAND [options]\n"
     "\n"
     "commands:\n"
-    "  edit [DIR] [--size WxH] [--time T] [--loop A:B] [--paused]\n"
+    "  edit [DIR] [--size WxH] [--time T] [--loop A:B] [--paused] [--no-audio]\n"
     "       [--midi-raw PATH] [--hid-raw PATH:SIZE] [--osc-port [ADDR:]N] [--no-osc] [--no-midi] [--no-hid]\n"
     "                       the live editor window on the project in DIR (default: the bundled demo):\n"
     "                       the picture is WxH (default 640x360, its aspect kept), playing from T\n"
@@ -33,10 +36,16 @@ static const char usage[] =
     "  render [--project DIR] --time T [--size WxH] [--samples N] --out FILE.png\n"
     "  render [--project DIR] --from A --to B --fps N [--size WxH] [--samples N] --out DIR/\n"
     "                       one frame, or a sequence DIR/frame_00000.png ... (progress on stderr)\n"
+    "  render [--project DIR] --wav FILE.wav [--from A --to B]\n"
+    "                       the soundtrack (or a range of it) as a 16-bit stereo WAV at 44.1 kHz\n"
+    "  render [--project DIR] --video FILE.mp4 [--from A --to B] [--fps N] [--size WxH] [--samples N]\n"
+    "                       frames piped to ffmpeg (H.264) with the soundtrack muxed in, default 60 fps\n"
     "  info [--project DIR]  one line per scene: scene NAME START END, then length L\n"
     "  sheet [--project DIR] [--every S] [--cols N] [--size WxH] --out FILE.png\n"
     "                       a contact sheet: one frame every S seconds (default 8) in one PNG\n"
     "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n"
+    "  import-midi FILE.mid [--out SONG.txt]\n"
+    "                       a Standard MIDI File as song text (docs/song.md), on stdout by default\n"
     "\n"
     "  --project defaults to the bundled demo. --size defaults to 640x360, --samples to 4.\n"
     "  --help, --version\n"
@@ -45,7 +54,7 @@ static const char usage[] =
     "file and line) or no display / OpenGL 3.3 window for edit, 2 bad command line\n";
 
 typedef struct opts {
-    const char *project, *out;
+    const char *project, *out, *wav, *video;
     double time, from, to, fps, every;
     int has_time, has_range, has_fps;
     int w, h, samples, cols;
@@ -82,10 +91,10 @@ static int parse_opts(int argc, char **argv, opts *o)
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         double num = 0;
-        if (!strcmp(a, "--project") || !strcmp(a, "--out")) {
+        if (!strcmp(a, "--project") || !strcmp(a, "--out") || !strcmp(a, "--wav") || !strcmp(a, "--video")) {
             if (!v)
                 return bad_usage("%s needs a value", a);
-            *(a[2] == 'p' ? &o->project : &o->out) = v;
+            *(a[2] == 'p' ? &o->project : a[2] == 'o' ? &o->out : a[2] == 'w' ? &o->wav : &o->video) = v;
             i++;
         } else if (!strcmp(a, "--size")) {
             if (!v || sscanf(v, "%dx%d", &o->w, &o->h) != 2 || o->w < 1 || o->h < 1 || o->w > 8192 || o->h > 8192)
@@ -182,8 +191,127 @@ static void progress(int done, int total)
     fflush(stderr);
 }
 
+/* the project's soundtrack, or an error naming why there is none */
+static int load_song(const opts *o, soundtrack *st)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/project.ini", o->project);
+    size_t len;
+    char *text = fsio_read(NULL, path, &len);
+    project p = { 0 };
+    int errors = text ? project_parse(&p, path, text, len) : 1;
+    free(text);
+    if (!errors && !p.song[0]) {
+        diag_error(path, 0, "the project has no song (song = FILE in [project])");
+        errors = 1;
+    }
+    if (!errors) {
+        snprintf(path, sizeof path, "%s/%s", o->project, p.song);
+        errors = soundtrack_load(st, path) != 0;
+    }
+    project_free(&p);
+    return errors ? EXIT_RUNTIME : EXIT_OK;
+}
+
+/* the frames [first, first + n) of a --from/--to range, or the whole song */
+static int song_range(const opts *o, const soundtrack *st, int *first, int *n)
+{
+    double a = o->has_range & 1 ? o->from : 0.0, b = o->has_range & 2 ? o->to : soundtrack_seconds(st);
+    if (a < 0 || b <= a)
+        return bad_usage("the range wants 0 <= --from < --to%s", "");
+    *first = (int)(a * SYNTH_RATE + 0.5);
+    *n = (int)(b * SYNTH_RATE + 0.5) - *first;
+    return EXIT_OK;
+}
+
+static int cmd_wav(opts *o)
+{
+    soundtrack st;
+    int rc = load_song(o, &st), first = 0, n = 0;
+    if (!rc)
+        rc = song_range(o, &st, &first, &n);
+    if (!rc) {
+        rc = soundtrack_write_wav(&st, o->wav, first, n) ? EXIT_RUNTIME : EXIT_OK;
+        if (!rc)
+            fprintf(stderr, "wrote %s (%.3f s from %.3f s; the song rendered in %.0f ms)\n", o->wav,
+                    (double)n / SYNTH_RATE, (double)first / SYNTH_RATE, st.render_ms);
+    }
+    soundtrack_free(&st);
+    return rc;
+}
+
+/* frames piped to ffmpeg as raw RGBA, the song's range muxed in from a temporary WAV */
+static int cmd_video(opts *o)
+{
+    double fps = o->has_fps ? o->fps : 60.0;
+    soundtrack st;
+    int rc = load_song(o, &st), first = 0, n = 0;
+    if (!rc)
+        rc = song_range(o, &st, &first, &n);
+    if (rc) {
+        soundtrack_free(&st);
+        return rc;
+    }
+    if (system("command -v ffmpeg >/dev/null 2>&1")) {
+        fprintf(stderr, "hotloop: error: ffmpeg is not installed (scripts/deps.sh installs it)\n");
+        soundtrack_free(&st);
+        return EXIT_RUNTIME;
+    }
+    char wav[4096], cmd[16384];
+    snprintf(wav, sizeof wav, "%s.audio.wav", o->video);
+    rc = soundtrack_write_wav(&st, wav, first, n) ? EXIT_RUNTIME : EXIT_OK;
+    soundtrack_free(&st);
+    session s;
+    if (rc || (rc = session_open(&s, o)) != 0) {
+        remove(wav);
+        return rc ? rc : EXIT_RUNTIME;
+    }
+    /* the paths go to a shell: quote them */
+    char qv[4200], qw[4200];
+    snprintf(qv, sizeof qv, "'%s'", o->video);
+    snprintf(qw, sizeof qw, "'%s'", wav);
+    if (strchr(o->video, '\'')) {
+        fprintf(stderr, "hotloop: error: the video path may not contain a quote\n");
+        session_close(&s);
+        remove(wav);
+        return EXIT_USAGE;
+    }
+    snprintf(cmd, sizeof cmd,
+             "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgba -s %dx%d -r %g -i - -i %s "
+             "-c:v libx264 -pix_fmt yuv420p -preset fast -c:a aac -b:a 192k -shortest %s",
+             s.w, s.h, fps, qw, qv);
+    FILE *ff = popen(cmd, "w");
+    if (!ff) {
+        fprintf(stderr, "hotloop: error: cannot start ffmpeg\n");
+        session_close(&s);
+        remove(wav);
+        return EXIT_RUNTIME;
+    }
+    double t0 = (double)first / SYNTH_RATE;
+    int frames = (int)((double)n / SYNTH_RATE * fps + 0.5);
+    for (int i = 0; i < frames && !rc; i++) {
+        const uint8_t *px = session_frame(&s, t0 + i / fps);
+        if (fwrite(px, 4, (size_t)s.w * (size_t)s.h, ff) != (size_t)s.w * (size_t)s.h)
+            rc = EXIT_RUNTIME;
+        progress(i + 1, frames);
+    }
+    if (pclose(ff) != 0)
+        rc = EXIT_RUNTIME;
+    remove(wav);
+    session_close(&s);
+    if (rc)
+        fprintf(stderr, "%s: error: ffmpeg failed\n", o->video);
+    else
+        fprintf(stderr, "wrote %s (%d frames at %g fps with the soundtrack)\n", o->video, frames, fps);
+    return rc;
+}
+
 static int cmd_render(opts *o)
 {
+    if (o->wav)
+        return cmd_wav(o);
+    if (o->video)
+        return cmd_video(o);
     if (!o->out)
         return bad_usage("render needs --out %s", o->has_time ? "FILE.png" : "DIR/");
     if (o->has_time == (o->has_range != 0))
@@ -346,6 +474,8 @@ static int cmd_edit(int argc, char **argv)
             i++;
         } else if (!strcmp(a, "--paused")) {
             e.paused = 1;
+        } else if (!strcmp(a, "--no-audio")) {
+            e.no_audio = 1;
         } else if (!strcmp(a, "--project") && v) {
             e.project = v;
             i++;
@@ -360,6 +490,43 @@ static int cmd_edit(int argc, char **argv)
     if (!e.project)
         e.project = fsio_default_project();
     return edit_run(&e);
+}
+
+static int cmd_import_midi(int argc, char **argv)
+{
+    const char *in = NULL, *out = NULL;
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "--out") && i + 1 < argc)
+            out = argv[++i];
+        else if (argv[i][0] == '-')
+            return bad_usage("unknown option '%s'", argv[i]);
+        else if (!in)
+            in = argv[i];
+        else
+            return bad_usage("import-midi takes one file, got '%s' too", argv[i]);
+    }
+    if (!in)
+        return bad_usage("import-midi needs a .mid file%s", "");
+    /* into memory first, so a failed import leaves an existing song file alone */
+    char *text = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&text, &len);
+    if (!mem)
+        return EXIT_RUNTIME;
+    int errors = midi_import(in, mem);
+    fclose(mem);
+    int rc = errors ? EXIT_RUNTIME : EXIT_OK;
+    if (!errors) {
+        FILE *f = out ? fopen(out, "w") : stdout;
+        if (!f || fwrite(text, 1, len, f) != len || (out && fclose(f))) {
+            fprintf(stderr, "%s: error: cannot write\n", out ? out : "stdout");
+            rc = EXIT_RUNTIME;
+        } else if (out) {
+            fprintf(stderr, "wrote %s from %s\n", out, in);
+        }
+    }
+    free(text);
+    return rc;
 }
 
 static int cmd_expand(int argc, char **argv)
@@ -394,6 +561,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "expand"))
         return cmd_expand(argc, argv);
+    if (!strcmp(argv[1], "import-midi"))
+        return cmd_import_midi(argc, argv);
     if (!strcmp(argv[1], "edit"))
         return cmd_edit(argc, argv);
     opts o = { 0 };

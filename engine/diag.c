@@ -13,6 +13,14 @@ static void default_sink(void *user, diag_level level, const char *line)
 static diag_sink g_sink = default_sink;
 static void *g_user;
 static int g_errors;
+static diag_sink g_observer;
+static void *g_observer_user;
+
+void diag_set_observer(diag_sink observer, void *user)
+{
+    g_observer = observer;
+    g_observer_user = user;
+}
 
 void diag_set_sink(diag_sink sink, void *user)
 {
@@ -45,4 +53,6 @@ void diag_report(diag_level level, const char *file, int line, int col, const ch
     if (level == DIAG_ERROR || level == DIAG_NONE)
         g_errors++;
     g_sink(g_user, level, buf);
+    if (g_observer)
+        g_observer(g_observer_user, level, buf);
 }

@@ -15,6 +15,9 @@ typedef enum diag_level { DIAG_NONE, DIAG_ERROR, DIAG_WARNING, DIAG_NOTE, DIAG_L
  * buffer). The line passed to the sink is complete, without a trailing newline. */
 typedef void (*diag_sink)(void *user, diag_level level, const char *line);
 void diag_set_sink(diag_sink sink, void *user);
+/* An observer sees every message too, whatever the sink (NULL removes it): a host
+ * that wants to show messages while something else owns the sink. */
+void diag_set_observer(diag_sink observer, void *user);
 
 /* line <= 0 or col <= 0 are left out of the prefix; file NULL prints "hotloop". */
 void diag_report(diag_level level, const char *file, int line, int col, const char *fmt, ...) HL_PRINTF(5, 6);

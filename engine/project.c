@@ -13,7 +13,7 @@ typedef struct project_parser {
     int sec;
     int cap;
     int scenes_line;      /* line of the [scenes] header, 0 if none */
-    int seen[3];          /* line where name, tempo, fade were set */
+    int seen[4];          /* line where name, tempo, fade, song were set */
 } project_parser;
 
 static int project_section(params_ini_scan *s, const char *name, int line)
@@ -38,15 +38,15 @@ static int project_section(params_ini_scan *s, const char *name, int line)
 
 static void project_key(project_parser *pp, const char *name, const char *value, int line)
 {
-    static const char *const keys[3] = { "name", "tempo", "fade" };
+    static const char *const keys[4] = { "name", "tempo", "fade", "song" };
     params_ini_scan *s = &pp->scan;
     project *p = pp->out;
     char shown[48];
     int k = 0;
-    while (k < 3 && strcmp(keys[k], name) != 0)
+    while (k < 4 && strcmp(keys[k], name) != 0)
         k++;
-    if (k == 3) {
-        params_ini_error(s, line, "unknown key '%s' in [project] (expected name, tempo or fade)",
+    if (k == 4) {
+        params_ini_error(s, line, "unknown key '%s' in [project] (expected name, tempo, fade or song)",
                          params_shown(shown, sizeof shown, name));
         return;
     }
@@ -60,6 +60,19 @@ static void project_key(project_parser *pp, const char *name, const char *value,
         }
         memcpy(p->name, value, n);
         p->name[n] = '\0';
+        pp->seen[k] = line;
+        return;
+    }
+    if (k == 3) {
+        /* a path relative to the project directory; checked when the song is read */
+        size_t n = strlen(value);
+        if (n == 0 || n >= sizeof p->song || value[0] == '/' || strstr(value, "..")) {
+            params_ini_error(s, line, "song: '%s' must be a path inside the project, at most %d characters",
+                             params_shown(shown, sizeof shown, value), (int)sizeof p->song - 1);
+            return;
+        }
+        memcpy(p->song, value, n + 1);
+        p->song_line = line;
         pp->seen[k] = line;
         return;
     }

@@ -18,6 +18,8 @@ typedef struct project {
     char name[PROJECT_NAME_MAX];
     float tempo;         /* beats per minute for the ruler (bars of 4), 0 when not given */
     float fade;          /* seconds of fade to black at scene boundaries, 0 for none */
+    char song[128];      /* the soundtrack, relative to the project directory; "" for none */
+    int song_line;
     project_scene *scenes;
     int count;
     float length;        /* the sum of the scene lengths */

@@ -13,7 +13,10 @@ packages=(
     g++ libglfw3-dev libimgui-dev   # the editor window: GLFW + Dear ImGui (one C++ file)
     libasound2-dev libhidapi-dev liblo-dev   # controllers: MIDI (ALSA sequencer), HID, OSC
     clang libclang-rt-14-dev        # libFuzzer for the parsers' fuzz targets
-    python3                         # the controller test sends an OSC packet
+    python3                         # the controller test sends an OSC packet; the audio test compares WAVs
+    ffmpeg                          # render --video
+    libsmf-dev                      # Standard MIDI File import into the song format
+    gcc-mingw-w64-i686              # Win32 release builds (the synth's code-size figure in make bench)
     xvfb x11-apps imagemagick xdotool   # the editor's window test runs under Xvfb
 )
 

@@ -26,6 +26,8 @@ for src in tests/fuzz_*.c; do
                   srcs="editor/minify.c engine/diag.c" ;;
         fuzz_midi) seeds="" srcs="editor/midi_parse.c" ;;
         fuzz_hid) seeds="" srcs="editor/hid_learn.c" ;;
+        fuzz_song) seeds="scenes/song.txt"
+                  srcs="engine/song.c engine/synth.c engine/hlmath.c engine/diag.c" ;;
         *) seeds="" srcs="engine/*.c" ;;
     esac
     for s in $seeds; do [ -f "$s" ] && cp "$s" "$corpus/"; done

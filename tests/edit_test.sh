@@ -155,4 +155,21 @@ else
 fi
 ed_pid=""
 
+# a project that does not open at start: the window shows why and opens it once a save fixes it
+mkdir -p "$tmp/b"
+cp -r project.ini scenes shaders "$tmp/b/"
+cp shaders/lit.frag "$tmp/lit.frag.good"
+echo 'this is not GLSL' >>"$tmp/b/shaders/lit.frag"
+"$hl" edit "$tmp/b" --size 320x180 --time 5 --paused --no-audio >"$log" 2>&1 &
+ed_pid=$!
+for _ in $(seq 300); do grep -q 'does not open' "$log" && break; kill -0 "$ed_pid" 2>/dev/null || break; sleep 0.1; done
+if grep -q 'does not open' "$log" && grep -qE 'shaders/lit.frag:[0-9]+:[0-9]+: error' "$log" && kill -0 "$ed_pid" 2>/dev/null; then
+    ok "a broken project at start: the window waits, naming file:line"
+else bad "a broken project at start: the window waits, naming file:line" "$(cat "$log")"; fi
+cp "$tmp/lit.frag.good" "$tmp/b/shaders/lit.frag.new" && mv "$tmp/b/shaders/lit.frag.new" "$tmp/b/shaders/lit.frag"
+for _ in $(seq 300); do grep -q 'editing' "$log" && break; kill -0 "$ed_pid" 2>/dev/null || break; sleep 0.1; done
+grep -q 'opens now' "$log" && grep -q 'editing' "$log" && ok "fixed on disk: the project opens" \
+    || bad "fixed on disk: the project opens" "$(cat "$log")"
+kill "$ed_pid" 2>/dev/null; wait "$ed_pid"; ed_pid=""
+
 finish

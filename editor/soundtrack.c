@@ -1,0 +1,140 @@
+/* soundtrack: the song, parsed from the project and rendered to memory. */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "clock.h"
+#include "diag.h"
+#include "fsio.h"
+#include "soundtrack.h"
+#include "synth.h"
+
+/* renders the whole song; the synth state (about 1 MiB) lives on the heap */
+static float *render(const song *s, int *frames)
+{
+    synth *sy = malloc(sizeof *sy);
+    int n = synth_length(s);
+    float *buf = n > 0 ? malloc(sizeof(float) * 2 * (size_t)n) : NULL;
+    if (!sy || !buf) {
+        free(sy);
+        free(buf);
+        return NULL;
+    }
+    synth_init(sy, s);
+    synth_render(sy, buf, n);
+    free(sy);
+    *frames = n;
+    return buf;
+}
+
+static int parse_and_render(soundtrack *out, const char *path)
+{
+    size_t len;
+    char *text = fsio_read(NULL, path, &len);
+    if (!text) {
+        diag_error(path, 0, "cannot read the song");
+        return 1;
+    }
+    song *s = malloc(sizeof *s); /* a song is a few hundred KiB of fixed arrays */
+    int errors = s ? song_parse(s, path, text, len) : 1;
+    free(text);
+    if (errors) {
+        free(s);
+        return errors;
+    }
+    double t0 = clock_ms();
+    int frames = 0;
+    float *samples = render(s, &frames);
+    if (!samples) {
+        diag_error(path, 0, "out of memory rendering the song");
+        free(s);
+        return 1;
+    }
+    out->song = *s;
+    free(s);
+    out->samples = samples;
+    out->frames = frames;
+    out->render_ms = clock_ms() - t0;
+    return 0;
+}
+
+int soundtrack_load(soundtrack *st, const char *path)
+{
+    memset(st, 0, sizeof *st);
+    return parse_and_render(st, path) ? -1 : 0;
+}
+
+int soundtrack_reload(soundtrack *st, const char *path)
+{
+    soundtrack *fresh = calloc(1, sizeof *fresh);
+    if (!fresh)
+        return 1;
+    int errors = parse_and_render(fresh, path);
+    if (!errors) {
+        soundtrack_free(st);
+        *st = *fresh;
+    }
+    free(fresh);
+    return errors;
+}
+
+void soundtrack_read(const soundtrack *st, int first, float *out, int n)
+{
+    for (int i = 0; i < n; i++) {
+        int f = first + i;
+        int in = st->samples && f >= 0 && f < st->frames;
+        out[2 * i] = in ? st->samples[2 * (size_t)f] : 0.0f;
+        out[2 * i + 1] = in ? st->samples[2 * (size_t)f + 1] : 0.0f;
+    }
+}
+
+double soundtrack_seconds(const soundtrack *st) { return (double)st->frames / SYNTH_RATE; }
+
+void soundtrack_free(soundtrack *st)
+{
+    free(st->samples);
+    memset(st, 0, sizeof *st);
+}
+
+static void put16(uint8_t *p, unsigned v) { p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); }
+static void put32(uint8_t *p, uint32_t v) { put16(p, v & 0xffff); put16(p + 2, v >> 16); }
+
+int soundtrack_write_wav(const soundtrack *st, const char *path, int first, int n)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f) {
+        fprintf(stderr, "%s: error: cannot write\n", path);
+        return -1;
+    }
+    uint32_t bytes = (uint32_t)n * 4;
+    uint8_t h[44];
+    memcpy(h, "RIFF", 4);
+    put32(h + 4, 36 + bytes);
+    memcpy(h + 8, "WAVEfmt ", 8);
+    put32(h + 16, 16);
+    put16(h + 20, 1); /* PCM */
+    put16(h + 22, 2);
+    put32(h + 24, SYNTH_RATE);
+    put32(h + 28, SYNTH_RATE * 4);
+    put16(h + 32, 4);
+    put16(h + 34, 16);
+    memcpy(h + 36, "data", 4);
+    put32(h + 40, bytes);
+    int ok = fwrite(h, 1, 44, f) == 44;
+    float buf[2 * 1024];
+    uint8_t pcm[4 * 1024];
+    for (int done = 0; done < n && ok; done += 1024) {
+        int k = n - done < 1024 ? n - done : 1024;
+        soundtrack_read(st, first + done, buf, k);
+        for (int i = 0; i < 2 * k; i++) {
+            float v = buf[i] < -1.0f ? -1.0f : buf[i] > 1.0f ? 1.0f : buf[i];
+            put16(pcm + 2 * i, (unsigned)(int16_t)(v * 32767.0f) & 0xffff);
+        }
+        ok = fwrite(pcm, 4, (size_t)k, f) == (size_t)k;
+    }
+    if (fclose(f) || !ok) {
+        fprintf(stderr, "%s: error: cannot write\n", path);
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,504 @@
+/* synth: the sequencer, the voices, the effect buses and the limiter, plus the binary song
+ * reader: everything the release needs to play music. Work happens in blocks of SYNTH_BLOCK
+ * frames: envelopes, modulation and coefficients once a block, oscillators and filters once a
+ * sample. Written small (the release counts bytes) and in four-sample vectors (speed). */
+#include <string.h>
+#include "synth.h"
+#include "hlmath.h"
+
+/* Four floats in one SSE register (GCC's vector extension), computed with the same IEEE
+ * operations as scalar code, so the results do not depend on it. Storage stays float arrays,
+ * read and written four at a time through V4 (may_alias keeps that within the rules). */
+typedef float v4 __attribute__((vector_size(16), may_alias));
+typedef int32_t v4i __attribute__((vector_size(16), may_alias));
+#define V4(p) (*(v4 *)(void *)(p))
+#define ALIGN __attribute__((aligned(16)))
+#define NOINLINE __attribute__((noinline)) /* where inlining makes the release's code bigger */
+
+static v4 frac4(v4 q) { return q - __builtin_convertvector(__builtin_convertvector(q, v4i), v4); } /* q >= 0 */
+static v4 abs4(v4 x) { return (v4)((v4i)x & 0x7fffffff); }
+static float exp2_(float x) { return m_exp(x * 0.69314718f); }
+
+/* ---- parameter units ---- */
+
+/* a + b x, or a e^(b x); EXP0 is 0 at byte 0 */
+enum { MAP_LIN, MAP_EXP, MAP_EXP0 };
+static const struct { uint8_t kind; float a, b; } maps[] = {
+    { MAP_LIN, 0.0f, 1.0f },                      /* 0 whole numbers */
+    { MAP_LIN, 0.0f, 1.0f / 255.0f },             /* 1 0..1 */
+    { MAP_LIN, -128.0f, 1.0f },                   /* 2 semitones */
+    { MAP_LIN, 0.0f, 100.0f / 255.0f },           /* 3 cents */
+    { MAP_LIN, -64.0f, 0.5f },                    /* 4 halves */
+    { MAP_EXP0, 0.00096438838f, 0.036261183f },   /* 5 seconds, 1 ms..10 s */
+    { MAP_EXP, 20.0f, 0.027089236f },             /* 6 Hz, 20..20000 */
+    { MAP_LIN, -8.0f, 1.0f / 16.0f },             /* 7 octaves */
+    { MAP_EXP, 0.02f, 0.027089236f },             /* 8 LFO Hz, 0.02..20 */
+    { MAP_LIN, 0.0f, 4.0f / 255.0f },             /* 9 LFO octaves */
+    { MAP_EXP0, 0.001f, 0.034538776f },           /* 10 gain: byte 200 is 0 dB, 0.3 dB a byte */
+    { MAP_LIN, -128.0f / 127.0f, 1.0f / 127.0f }, /* 11 pan */
+    { MAP_LIN, 0.0f, 0.95f / 255.0f },            /* 12 feedback */
+};
+
+static const uint8_t param_map[SP_COUNT] = {
+    [SP_DETUNE] = 3, [SP_SPREAD] = 1, [SP_PW] = 1, [SP_SEMI2] = 2, [SP_FINE2] = 4, [SP_LEVEL2] = 1,
+    [SP_TUNE] = 2, [SP_ATTACK] = 5, [SP_DECAY] = 5, [SP_SUSTAIN] = 1, [SP_RELEASE] = 5,
+    [SP_MATTACK] = 5, [SP_MDECAY] = 5, [SP_MSUSTAIN] = 1, [SP_MRELEASE] = 5, [SP_CUTOFF] = 6,
+    [SP_RESO] = 1, [SP_ENVCUT] = 7, [SP_ENVPITCH] = 4, [SP_KEYTRACK] = 1, [SP_LFORATE] = 8,
+    [SP_LFOPITCH] = 3, [SP_LFOCUT] = 9, [SP_DRIVE] = 1, [SP_GAIN] = 10, [SP_PAN] = 11,
+    [SP_DELAY] = 1, [SP_REVERB] = 1, [SP_FEEDBACK] = 12, [SP_DELAY_DAMP] = 1, [SP_REVERB_TIME] = 5,
+    [SP_REVERB_DAMP] = 1, [SP_MASTER_GAIN] = 10,
+};
+
+float synth_param_value(int param, float byte)
+{
+    int k = param_map[param];
+    if (maps[k].kind == MAP_LIN)
+        return maps[k].a + maps[k].b * byte;
+    return maps[k].kind == MAP_EXP0 && byte < 0.5f ? 0.0f : maps[k].a * m_exp(maps[k].b * byte);
+}
+
+/* What the synth keeps of a parameter: its unit, except for envelope times, which become what
+ * a block adds in the attack (x) or the factor of a block in decay and release (-40 dB in t). */
+static float derive(int p, float byte)
+{
+    float u = synth_param_value(p, byte), x = SYNTH_BLOCK / (u * SYNTH_RATE + 0.01f);
+    int k = (p - SP_ATTACK) & 3;
+    if (p < SP_ATTACK || p > SP_MRELEASE || k == 2)
+        return u;
+    return k ? m_exp(-4.6f * x) : x;
+}
+
+/* ---- time: steps to frames in whole numbers, exactly rounded ---- */
+
+int synth_step_frame(const song *s, int step)
+{
+    int num = 60 * s->beats * SYNTH_RATE, den = s->tempo * s->steps;
+    return num / den * step + ((num % den) * step + den / 2) / den;
+}
+
+int synth_length(const song *s) { return synth_step_frame(s, s->bars * s->steps); }
+
+static int step_block(const song *s, int step) { return (synth_step_frame(s, step) + SYNTH_BLOCK / 2) / SYNTH_BLOCK; }
+
+/* ---- init: the arrangement played out into one list of notes, sorted by start ---- */
+
+void synth_init(synth *sy, const song *s)
+{
+    memset(sy, 0, sizeof *sy);
+    sy->song = s;
+    sy->block = -1;
+    sy->frames_per_step = (float)(60 * s->beats * SYNTH_RATE) / (float)(s->tempo * s->steps);
+    for (int r = 0; r <= SONG_MASTER; r++)
+        for (int p = 0; p < SP_COUNT; p++)
+            sy->val[r][p] = derive(p, s->param[r][p]);
+    for (int i = 0; i < s->nplaces; i++) {
+        const song_place *pl = &s->place[i];
+        const song_pattern *pat = &s->pattern[pl->pattern];
+        for (int j = 0; j < pl->repeat * pat->count; j++) {
+            const song_note *n = &s->note[pat->first + j % pat->count];
+            int start = pl->step + j / pat->count * pat->steps + n->step, k = sy->nevents;
+            if (start >= s->bars * s->steps || k == SONG_MAX_EVENTS)
+                continue;
+            synth_event e = { step_block(s, start), step_block(s, start + n->len), pl->instr,
+                              (uint8_t)m_clamp(n->note + pl->transpose, 0, 127), n->vel };
+            for (sy->nevents++; k > 0 && sy->event[k - 1].block > e.block; k--) /* stable insertion */
+                sy->event[k] = sy->event[k - 1];
+            sy->event[k] = e;
+        }
+    }
+}
+
+/* ---- voices ---- */
+
+/* Lane coefficients (a lane per voice channel): the filter's 8, the amplitude at the block's
+ * start and its step per sample, and the gains into the left, right, delay and reverb buses. */
+enum { LK_A0 = 8, LK_DA, LK_L, LK_R, LK_DELAY, LK_REVERB, LK_COUNT };
+
+NOINLINE static void note_on(synth *sy, const synth_event *e)
+{
+    const float *c = sy->val[e->instr];
+    synth_voice *v = NULL, *own = NULL, *old = NULL;
+    int count = 0;
+    for (synth_voice *w = sy->voice; w < sy->voice + SYNTH_VOICES; w++) {
+        if (!w->stage[0]) {
+            v = v ? v : w;
+            continue;
+        }
+        if (w->instr == e->instr && (count++, !own || w->age < own->age))
+            own = w;
+        if (!old || w->age < old->age)
+            old = w;
+    }
+    /* over its polyphony the instrument's oldest note gives way; with no voice free, the oldest */
+    if (own && count >= c[SP_POLY])
+        v = own;
+    else if (!v)
+        v = old;
+    int vi = (int)(v - sy->voice), u = (int)m_clamp(c[SP_UNISON], 1, 4);
+    if (!v->stage[0]) { /* a silent voice starts clean; a stolen one keeps its phases (no click) */
+        memset(v, 0, sizeof *v);
+        memset(&sy->fs[0][2 * vi], 0, 8);
+        memset(&sy->fs[1][2 * vi], 0, 8);
+        v->noise = (uint32_t)(sy->next + 1) * 2654435761u | 1u;
+        for (int k = 1; k < SYNTH_OSC; k++)
+            v->phase[k] = m_fract(k * 0.382f);
+    }
+    for (int k = 0; k <= u; k++) { /* u detuned copies of the main oscillator, then the second */
+        float x = u > 1 ? 2.0f * k / (u - 1) - 1.0f : 0.0f, g = 1.0f / m_sqrt((float)u);
+        v->wave[k] = (uint8_t)c[SP_WAVE];
+        v->ratio[k] = exp2_(x * c[SP_DETUNE] * (1.0f / 1200.0f));
+        if (k == u) {
+            v->wave[k] = (uint8_t)c[SP_WAVE2];
+            v->ratio[k] = exp2_((c[SP_SEMI2] + c[SP_FINE2] * 0.01f) * (1.0f / 12.0f));
+            g = c[SP_LEVEL2];
+            x = 0.0f;
+        }
+        v->gl[k] = g * (1.0f - 0.8f * x * c[SP_SPREAD]);
+        v->gr[k] = g * (1.0f + 0.8f * x * c[SP_SPREAD]);
+    }
+    v->nosc = (uint8_t)(u + !!v->wave[u]);
+    v->stage[0] = v->stage[1] = 1;
+    v->instr = e->instr;
+    v->note = e->note;
+    v->vel = e->vel * (1.0f / 127.0f);
+    v->off = e->off;
+    v->age = sy->age++;
+}
+
+/* One envelope, one block on. c: its attack step, decay factor, sustain, release factor. */
+static void env_step(float *l, uint8_t *stage, const float *c)
+{
+    if (*stage == 1 && (*l += c[0]) >= 1.0f) {
+        *l = 1.0f;
+        *stage = 2;
+    }
+    if (*stage == 2)
+        *l = c[2] + (*l - c[2]) * c[1];
+    if (*stage == 3)
+        *l *= c[3];
+}
+
+/* A saw at phases q with its jumps rounded (PolyBLEP), four samples at once; the rounding is
+ * only worked out for the few groups of four that have a jump near them. */
+static inline v4 saw4(v4 q, float dp, float idt)
+{
+    v4 y = q + q - 1.0f, t1 = q * idt, t2 = (q - 1.0f) * idt;
+    v4i lo = q < dp, hi = q > 1.0f - dp, any = lo | hi;
+    if (any[0] | any[1] | any[2] | any[3])
+        y -= (v4)(lo & (v4i)(t1 + t1 - t1 * t1 - 1.0f)) + (v4)(hi & (v4i)(t2 * t2 + t2 + t2 + 1.0f));
+    return y;
+}
+
+/* One oscillator's block, added into t[0] and t[1] with gains gl and gr. Phases come from the
+ * block's start phase rather than being accumulated, so samples do not wait on each other. */
+NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float (*t)[SYNTH_BLOCK])
+{
+    float idt = 1.0f / dp, p0 = v->phase[k], gl = v->gl[k], gr = v->gr[k];
+    int w = v->wave[k];
+    uint32_t n = v->noise;
+    for (int b = 0; b < SYNTH_BLOCK; b += 4) {
+        v4 q = frac4(p0 + dp * ((float)b + (v4){ 1, 2, 3, 4 })), x = q + q - 1.0f, y;
+        if (w == SYNTH_WAVE_SAW)
+            y = saw4(q, dp, idt);
+        else if (w == SYNTH_WAVE_SQUARE)
+            y = saw4(q, dp, idt) - saw4(frac4(q + pw), dp, idt);
+        else if (w == SYNTH_WAVE_TRIANGLE)
+            y = 1.0f - 2.0f * abs4(x);
+        else if (w == SYNTH_WAVE_SINE) { /* parabola, refined: within 0.1% of sin */
+            y = 4.0f * x * (1.0f - abs4(x));
+            y *= 0.775f + 0.225f * abs4(y);
+        } else
+            for (int j = 0; j < 4; j++) {
+                n ^= n << 13;
+                n ^= n >> 17;
+                n ^= n << 5;
+                y[j] = (float)(int32_t)n * (1.0f / 2147483648.0f);
+            }
+        V4(t[0] + b) += y * gl;
+        V4(t[1] + b) += y * gr;
+    }
+    v->noise = n;
+    v->phase[k] = m_fract(p0 + SYNTH_BLOCK * dp);
+}
+
+/* A voice's block: envelopes, pitch and oscillators into its two lanes, and the lanes'
+ * coefficients for lanes_block. */
+NOINLINE static void voice_block(synth *sy, int vi, float time)
+{
+    synth_voice *v = &sy->voice[vi];
+    const float *c = sy->val[v->instr];
+    if (sy->block >= v->off)
+        v->stage[0] = v->stage[1] = 3;
+    float m0 = v->env[1], k[LK_COUNT];
+    k[LK_A0] = v->env[0] * v->vel;
+    env_step(&v->env[0], &v->stage[0], c + SP_ATTACK);
+    env_step(&v->env[1], &v->stage[1], c + SP_MATTACK);
+    if (v->stage[0] == 3 && v->env[0] < 1e-3f) /* faded out: -60 dB */
+        v->stage[0] = 0;
+    k[LK_DA] = (v->env[0] * v->vel - k[LK_A0]) * (1.0f / SYNTH_BLOCK);
+    float mod = 0.5f * (m0 + v->env[1]);
+    float lfo = c[SP_LFOPITCH] + c[SP_LFOCUT] > 0.0f ? m_sin(M_TAU_F * m_fract(c[SP_LFORATE] * time)) : 0.0f;
+    float note = v->note + c[SP_TUNE];
+    float inc = 1.8539227e-4f * /* Hz of MIDI note 0 over the rate */
+                exp2_((note + c[SP_ENVPITCH] * mod + lfo * c[SP_LFOPITCH] * 0.01f) * (1.0f / 12.0f));
+    float t[2][SYNTH_BLOCK] ALIGN = { { 0 } }, drive = c[SP_DRIVE] * 8.0f;
+    for (int j = 0; j < v->nosc; j++)
+        osc_block(v, j, m_min(inc * v->ratio[j], 0.45f), m_clamp(c[SP_PW], 0.02f, 0.98f), t);
+    for (int i = 0; i < 2 * SYNTH_BLOCK && drive > 0.0f; i += 4) { /* drive: soft saturation, before the filter */
+        v4 q = V4(t[0] + i);
+        V4(t[0] + i) = q * (1.0f + drive) / (1.0f + drive * abs4(q));
+    }
+    for (int i = 0; i < SYNTH_BLOCK; i++) {
+        sy->lane[i][2 * vi] = t[0][i];
+        sy->lane[i][2 * vi + 1] = t[1][i];
+    }
+    /* Zavalishin's topology-preserving SVF (stable at any cutoff and resonance) as the recurrence
+     * of its two states, s' = A s + B x; band = (s1 + s1') / 2, low = (s2 + s2') / 2. With the
+     * filter off, w = 0 holds the states at 0 and the output is the input. */
+    static const float modes[SYNTH_FILTER_COUNT][3] = { { 1, 0, 0 }, { 0, 0, 0.5f }, { 0, 0.5f, 0 }, { 1, -0.5f, -0.5f } };
+    int mode = (int)c[SP_FILTER] & 3;
+    float oct = c[SP_ENVCUT] * mod + c[SP_LFOCUT] * lfo + c[SP_KEYTRACK] * (note - 60.0f) * (1.0f / 12.0f);
+    float hz = m_clamp(c[SP_CUTOFF] * exp2_(oct), 10.0f, 0.45f * SYNTH_RATE);
+    float w = mode ? m_tan(M_PI_F / SYNTH_RATE * hz) : 0.0f, r = 2.0f - 1.96f * c[SP_RESO];
+    float f1 = 1.0f / (1.0f + w * (w + r)), f2 = w * f1;
+    k[0] = f1 + f1 - 1.0f;
+    k[1] = -2.0f * f2;
+    k[2] = 2.0f * w * f1;
+    k[3] = 1.0f + w * k[1];
+    k[4] = 2.0f * w * f2;
+    k[5] = modes[mode][0];
+    k[6] = modes[mode][1] * r;
+    k[7] = modes[mode][2];
+    float pan = m_clamp(c[SP_PAN], -1.0f, 1.0f);
+    for (int ch = 0; ch < 2; ch++) {
+        float gain = v->stage[0] ? c[SP_GAIN] * m_min(1.0f, ch ? 1.0f + pan : 1.0f - pan) : 0.0f;
+        k[LK_L] = ch ? 0.0f : gain;
+        k[LK_R] = ch ? gain : 0.0f;
+        k[LK_DELAY] = gain * 0.5f * c[SP_DELAY];
+        k[LK_REVERB] = gain * 0.5f * c[SP_REVERB];
+        for (int j = 0; j < LK_COUNT; j++)
+            sy->lk[j][2 * vi + ch] = k[j];
+    }
+}
+
+static float hsum(v4 x) { return (x[0] + x[1]) + (x[2] + x[3]); }
+
+/* All voices at once, a lane per voice channel, so that the filters' chains overlap: filter,
+ * amplitude, and the sums into the dry mix and the two sends. */
+static void lanes_block(synth *sy, int lanes, float (*mix)[SYNTH_BLOCK], float *dsend, float *rsend)
+{
+    for (int i = 0; i < SYNTH_BLOCK; i++) {
+        v4 sl = { 0 }, sr = sl, sd = sl, sv = sl;
+        for (int g = 0; g < lanes; g += 4) {
+#define K(j) V4(&sy->lk[j][g])
+            v4 x = V4(&sy->lane[i][g]), p1 = V4(&sy->fs[0][g]), p2 = V4(&sy->fs[1][g]);
+            v4 n1 = K(0) * p1 + K(1) * (p2 - x);
+            v4 n2 = K(2) * p1 + K(3) * p2 + K(4) * x;
+            v4 y = (K(5) * x + K(6) * (p1 + n1) + K(7) * (p2 + n2)) * (K(LK_A0) + (float)(i + 1) * K(LK_DA));
+            V4(&sy->fs[0][g]) = n1;
+            V4(&sy->fs[1][g]) = n2;
+            sl += y * K(LK_L);
+            sr += y * K(LK_R);
+            sd += y * K(LK_DELAY);
+            sv += y * K(LK_REVERB);
+#undef K
+        }
+        mix[0][i] = hsum(sl);
+        mix[1][i] = hsum(sr);
+        dsend[i] = hsum(sd) + 1e-20f; /* a bias that keeps the effect tails off denormals */
+        rsend[i] = hsum(sv) + 1e-20f;
+    }
+}
+
+/* ---- one block: automation, notes, voices, effects, limiter ---- */
+
+/* Writes a block into a ring of `size` floats at pos (a multiple of the block), through a
+ * two-tap lowpass a x[i] + (1 - a) x[i-1] whose last input is *lp. The ring's first block is
+ * mirrored after its end, so that a block read at any offset is contiguous. */
+static void ring_write(float *ring, float *lp, const float *x, int pos, float a, int size)
+{
+    ring[pos] = a * x[0] + (1.0f - a) * *lp;
+    for (int i = 1; i < SYNTH_BLOCK; i++)
+        ring[pos + i] = a * x[i] + (1.0f - a) * x[i - 1];
+    *lp = x[SYNTH_BLOCK - 1];
+    if (!pos)
+        memcpy(ring + size, ring, sizeof(float) * SYNTH_BLOCK);
+}
+
+/* the reverb's lines, 25..50 ms, mutually prime; all longer than a block, so that a block
+ * reads only what earlier blocks wrote */
+static const uint16_t rev_len[SYNTH_REVERB_LINES] = { 1117, 1277, 1423, 1583, 1721, 1867, 2029, 2179 };
+
+static void render_block(synth *sy)
+{
+    const song *s = sy->song;
+    const float *mc = sy->val[SONG_MASTER];
+    int b = ++sy->block, lanes = 0;
+    float step = b * SYNTH_BLOCK / sy->frames_per_step;
+    for (int i = 0; i < s->nauto; i++) { /* the last key passed in each (instr, param) group */
+        const song_auto *k = &s->autom[i], *n = k + 1;
+        int same = i + 1 < s->nauto && n->instr == k->instr && n->param == k->param;
+        if (k->step <= step && !(same && n->step <= step))
+            sy->val[k->instr][k->param] =
+                derive(k->param, k->value + (same ? (n->value - k->value) * (step - k->step) / (n->step - k->step) : 0.0f));
+    }
+    for (; sy->next < sy->nevents && sy->event[sy->next].block <= b; sy->next++)
+        note_on(sy, &sy->event[sy->next]);
+    for (int i = 0; i < SYNTH_VOICES; i++)
+        if (sy->voice[i].stage[0]) {
+            voice_block(sy, i, b * (SYNTH_BLOCK / (float)SYNTH_RATE));
+            lanes = 4 * (i >> 1) + 4; /* lanes 4g..4g+3 hold voices 2g and 2g+1 */
+        }
+    float mix[2][SYNTH_BLOCK], send[2][SYNTH_BLOCK], y[SYNTH_REVERB_LINES][SYNTH_BLOCK] ALIGN;
+    lanes_block(sy, lanes, mix, send[0], send[1]);
+
+    /* ping-pong delay: the send enters on the left, each repeat crosses over, darker */
+    int dp = sy->delay_pos, dt = (int)m_clamp(mc[SP_DELAY_TIME] * sy->frames_per_step, SYNTH_BLOCK, SYNTH_DELAY_LEN - SYNTH_BLOCK);
+    const float *dl = sy->delay[0] + ((dp - dt) & (SYNTH_DELAY_LEN - 1)), *dr = sy->delay[1] + (dl - sy->delay[0]);
+    for (int i = 0; i < SYNTH_BLOCK; i++) {
+        mix[0][i] += dl[i];
+        mix[1][i] += dr[i];
+        send[0][i] += mc[SP_FEEDBACK] * dr[i];
+        y[0][i] = mc[SP_FEEDBACK] * dl[i];
+    }
+    for (int ch = 0; ch < 2; ch++)
+        ring_write(sy->delay[ch], &sy->delay_lp[ch], ch ? y[0] : send[0], dp, 1.0f - 0.5f * mc[SP_DELAY_DAMP], SYNTH_DELAY_LEN);
+    sy->delay_pos = (dp + SYNTH_BLOCK) & (SYNTH_DELAY_LEN - 1);
+
+    /* reverb: an 8-line feedback delay network, Hadamard mixing, a gain per line for the decay
+     * time and a two-tap lowpass for the damping */
+    int pos = sy->rev_pos;
+    for (int k = 0; k < SYNTH_REVERB_LINES; k++) {
+        const float *z = sy->rev[k] + ((pos - rev_len[k]) & (SYNTH_REVERB_SIZE - 1));
+        /* the gain for the decay time, and 1/sqrt(8) that keeps Hadamard unitary */
+        float g = m_exp(-6.9077553f * rev_len[k] / (m_max(mc[SP_REVERB_TIME], 0.01f) * SYNTH_RATE)) * 0.35355339f;
+        for (int i = 0; i < SYNTH_BLOCK; i++) {
+            y[k][i] = g * z[i];
+            mix[k & 1][i] += 0.2f * z[i]; /* wet energy about the dry's at send 1 */
+        }
+    }
+    for (int h = 1; h < SYNTH_REVERB_LINES; h <<= 1)
+        for (int j = 0; j < SYNTH_REVERB_LINES; j++)
+            for (int i = 0; i < SYNTH_BLOCK && !(j & h); i += 4) {
+                v4 p = V4(y[j] + i), q = V4(y[j + h] + i);
+                V4(y[j] + i) = p + q;
+                V4(y[j + h] + i) = p - q;
+            }
+    for (int k = 0; k < SYNTH_REVERB_LINES; k++) {
+        for (int i = 0; i < SYNTH_BLOCK; i++)
+            y[k][i] += k & 2 ? -send[1][i] : send[1][i];
+        ring_write(sy->rev[k], &sy->rev_lp[k], y[k], pos, 1.0f - 0.5f * mc[SP_REVERB_DAMP], SYNTH_REVERB_SIZE);
+    }
+    sy->rev_pos = (pos + SYNTH_BLOCK) & (SYNTH_REVERB_SIZE - 1);
+
+    /* master gain and a peak limiter: instant attack, so no sample passes the threshold, and a
+     * release of about 150 ms */
+    for (int i = 0; i < 2 * SYNTH_BLOCK; i++) {
+        float x = mix[i & 1][i >> 1] * mc[SP_MASTER_GAIN];
+        if (!(i & 1))
+            sy->lim_env = m_max(m_max(m_abs(x), m_abs(mix[1][i >> 1] * mc[SP_MASTER_GAIN])), m_max(sy->lim_env * 0.99985f, 0.1f));
+        sy->buf[i] = x * m_min(1.0f, 0.9f / sy->lim_env);
+    }
+}
+
+void synth_render(synth *sy, float *out, int frames)
+{
+    int len = synth_length(sy->song);
+    for (int n; frames > 0; out += 2 * n, frames -= n, sy->frame += n) {
+        int o = sy->frame % SYNTH_BLOCK;
+        n = m_min(m_min(SYNTH_BLOCK - o, frames), m_max(len - sy->frame, 0));
+        if (!n) { /* past the end */
+            memset(out, 0, sizeof(float) * 2 * (size_t)frames);
+            n = frames;
+            continue;
+        }
+        if (sy->block != sy->frame / SYNTH_BLOCK)
+            render_block(sy);
+        memcpy(out, sy->buf + 2 * o, sizeof(float) * 2 * (size_t)n);
+    }
+}
+
+void synth_seek(synth *sy, int frame)
+{
+    if (frame < sy->frame)
+        synth_init(sy, sy->song);
+    int last = m_min(frame, synth_length(sy->song) - 1) / SYNTH_BLOCK;
+    while (sy->block < last)
+        render_block(sy);
+    sy->frame = frame;
+}
+
+/* ---- the binary song (song.h; song_to_binary in song.c writes it) ---- */
+
+typedef struct reader {
+    const uint8_t *p, *end;
+    int bad;
+} reader;
+
+/* the next n bytes into out (n <= 11); past the end they read 0 and mark the data bad */
+static int rd(reader *r, int n, int *out)
+{
+    for (int i = 0; i < n; i++)
+        if (r->p < r->end)
+            out[i] = *r->p++;
+        else
+            out[i] = 0, r->bad = 1;
+    return out[0];
+}
+
+int song_from_binary(song *s, const uint8_t *data, size_t size)
+{
+    static const uint8_t lens[15] = { 0, 1, 2, 3, 5, 7, 11, 15, 23, 31, 47, 63, 95, 127, 255 }; /* minus 1 */
+    reader r = { data, data + size, 0 };
+    int h[11];
+    memset(s, 0, sizeof *s);
+    rd(&r, 11, h);
+    s->tempo = (uint8_t)h[0];
+    s->beats = (uint8_t)h[1];
+    s->steps = (uint8_t)h[2];
+    s->bars = (uint16_t)(h[3] | h[4] << 8);
+    s->ninstr = h[5];
+    s->npatterns = h[6];
+    s->nplaces = h[7] | h[8] << 8;
+    s->nauto = h[9] | h[10] << 8;
+    if (!h[0] || !h[1] || !h[2] || s->ninstr > SONG_MAX_INSTR || s->npatterns > SONG_MAX_PATTERNS ||
+        s->nplaces > SONG_MAX_PLACES || s->nauto > SONG_MAX_AUTO || s->bars * h[2] > 65535 ||
+        s->bars * h[1] * 60 > SONG_MAX_SECONDS * h[0])
+        return -1;
+    for (int i = 0; i <= s->ninstr; i++) /* the master row first, then the instruments' */
+        for (int p = i ? 1 : SP_INSTR_COUNT + 1, end = i ? SP_INSTR_COUNT : SP_COUNT; p < end; p++)
+            s->param[i ? i - 1 : SONG_MASTER][p] = (uint8_t)rd(&r, 1, h);
+    for (int i = 0; i < s->npatterns; i++) {
+        song_pattern *pt = &s->pattern[i];
+        pt->steps = (uint16_t)(rd(&r, 2, h) + 1);
+        pt->count = (uint16_t)h[1];
+        pt->first = (uint16_t)s->nnotes;
+        if (s->nnotes + pt->count > SONG_MAX_NOTES)
+            return -1;
+        for (int j = 0, step = 0; j < pt->count; j++) {
+            /* (delta << 4 | length code), [delta], [length - 1], note | 128 if a velocity follows */
+            song_note *n = &s->note[s->nnotes++];
+            int a = rd(&r, 1, h), d = a >> 4 == 15 ? rd(&r, 1, h) : a >> 4;
+            n->len = (uint16_t)(((a & 15) == 15 ? rd(&r, 1, h) : lens[a & 15]) + 1);
+            n->step = (uint16_t)(step += d);
+            a = rd(&r, 1, h);
+            n->note = a & 127;
+            n->vel = (uint8_t)(a & 128 ? rd(&r, 1, h) : 100);
+            r.bad |= step >= pt->steps || !n->vel || n->vel > 127;
+        }
+    }
+    for (int i = 0, step = 0; i < s->nplaces; i++) {
+        song_place *pl = &s->place[i];
+        for (int sh = 0, a = 128; a & 128 && sh < 21; sh += 7) /* start: a delta from the previous, LEB128 */
+            step += ((a = rd(&r, 1, h)) & 127) << sh;
+        rd(&r, 4, h);
+        *pl = (song_place){ (uint16_t)step, (uint8_t)h[0], (uint8_t)h[1], (uint8_t)h[2], (int8_t)h[3] };
+        r.bad |= step > 65535 || h[0] >= s->ninstr || h[1] >= s->npatterns;
+    }
+    for (int i = 0; i < s->nauto; i++) {
+        rd(&r, 5, h);
+        s->autom[i] = (song_auto){ (uint16_t)(h[0] | h[1] << 8), (uint8_t)h[2], (uint8_t)h[3], (uint8_t)h[4] };
+        r.bad |= (h[2] >= s->ninstr && h[2] != SONG_MASTER) || h[3] >= SP_COUNT;
+    }
+    return r.bad || r.p != r.end ? -1 : 0;
+}

@@ -1,0 +1,80 @@
+/* synth: renders a song (song.h) to interleaved float stereo at 44.1 kHz. Subtractive voices
+ * (saw, pulse, triangle, sine and noise oscillators with unison, two ADSR envelopes, a
+ * state-variable filter, drive), drums made of the same parts, a delay and a reverb on send
+ * buses, and a soft limiter. This is all the release needs to play music: it also holds the
+ * binary song reader (song_from_binary), and it uses no allocation and no C library beyond
+ * memset/memcpy. Deterministic: the same song gives the same samples on every build, and
+ * rendering in pieces of any size gives the same samples as rendering at once. */
+#ifndef HL_SYNTH_H
+#define HL_SYNTH_H
+
+#include <stdint.h>
+#include "song.h"
+
+#define SYNTH_RATE 44100
+#define SYNTH_BLOCK 64          /* frames; notes start and modulation updates on block edges */
+#define SYNTH_VOICES 32
+#define SYNTH_OSC 5             /* oscillators per voice: up to 4 unison copies and the second one */
+#define SYNTH_DELAY_LEN 65536   /* frames of delay line, a power of two (1.49 s) */
+#define SYNTH_REVERB_LINES 8    /* and two diffusers */
+#define SYNTH_REVERB_SIZE 4096  /* floats of each reverb line, a power of two */
+
+typedef struct synth_event {
+    int32_t block, off;         /* block of the note's start and of its release */
+    uint8_t instr, note, vel;
+} synth_event;
+
+typedef struct synth_voice {
+    int32_t off;                /* block at which the note is released */
+    uint32_t age, noise;
+    uint8_t instr, note, nosc, stage[2];
+    uint8_t wave[SYNTH_OSC];
+    float vel, env[2];          /* amplitude and modulation envelopes */
+    float phase[SYNTH_OSC], ratio[SYNTH_OSC], gl[SYNTH_OSC], gr[SYNTH_OSC];
+} synth_voice;
+
+/* The whole state: about 900 KiB, 16-byte aligned, so the host keeps it on the heap or in .bss. */
+typedef struct synth {
+    const song *song;
+    int32_t frame;              /* the next frame synth_render writes */
+    int32_t block;              /* the block held in buf */
+    int32_t nevents, next, delay_pos, rev_pos;
+    uint32_t age;
+    float frames_per_step, lim_env;
+    float delay_lp[2], rev_lp[SYNTH_REVERB_LINES + 2];   /* last inputs of the damping taps */
+    float val[SONG_MAX_INSTR + 1][SP_COUNT];        /* parameters now: units, times as per-block rates */
+    float buf[SYNTH_BLOCK * 2];                      /* the current block's output */
+    /* a lane per voice channel (voice v: lanes 2v, 2v+1), read four at a time */
+    float lane[SYNTH_BLOCK][2 * SYNTH_VOICES] __attribute__((aligned(16)));
+    float lk[14][2 * SYNTH_VOICES] __attribute__((aligned(16)));   /* lane coefficients (synth.c) */
+    float fs[2][2 * SYNTH_VOICES] __attribute__((aligned(16)));    /* lane filter states */
+    synth_voice voice[SYNTH_VOICES];
+    synth_event event[SONG_MAX_EVENTS];
+    float delay[2][SYNTH_DELAY_LEN + SYNTH_BLOCK];  /* rings, their first block mirrored at the end */
+    float rev[SYNTH_REVERB_LINES + 2][SYNTH_REVERB_SIZE + SYNTH_BLOCK];
+} synth;
+
+/* Prepares to play s from frame 0. s is borrowed: it must stay unchanged while in use. */
+void synth_init(synth *sy, const song *s);
+
+/* Writes the next `frames` stereo frames (2 * frames floats) and advances. Past the song's
+ * end it writes silence. */
+void synth_render(synth *sy, float *stereo, int frames);
+
+/* Moves to `frame`, exactly: what follows is what playing up to it would give. Forward it
+ * renders the frames in between; backward it starts over from 0. Both cost time in
+ * proportion to the distance (about 1/200 of it in real time): hosts that scrub render the
+ * whole song once into a buffer and read ranges from it. */
+void synth_seek(synth *sy, int frame);
+
+/* Song length in frames (bars * beats * 60 / tempo seconds). */
+int synth_length(const song *s);
+
+/* Frame at which a grid step starts (steps from the song's start). */
+int synth_step_frame(const song *s, int step);
+
+/* A parameter byte (fractional while automation moves it) in its unit: Hz, seconds,
+ * linear gain for dB parameters, and plain numbers otherwise. */
+float synth_param_value(int param, float byte);
+
+#endif
