@@ -769,38 +769,6 @@ int song_reload(song *cur, const char *path, const char *text, size_t len)
     return errors;
 }
 
-int song_load_file(song *out, const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    char *text = NULL;
-    size_t n = 0, cap = 0;
-    if (f) {
-        for (;;) {
-            if (n == cap) {
-                char *t = realloc(text, cap = cap ? 2 * cap : 65536);
-                if (!t)
-                    break;
-                text = t;
-            }
-            size_t r = fread(text + n, 1, cap - n, f);
-            if (!r)
-                break;
-            n += r;
-        }
-        fclose(f);
-    }
-    int errors;
-    if (!f) {
-        memset(out, 0, sizeof *out);
-        diag_error(path, 0, "cannot read the file");
-        errors = 1;
-    } else {
-        errors = song_parse(out, path, text ? text : "", n);
-    }
-    free(text);
-    return errors;
-}
-
 double song_length_seconds(const song *s)
 {
     return s->tempo ? s->bars * s->beats * 60.0 / s->tempo : 0.0;

@@ -142,7 +142,8 @@ int song_parse(song *out, const char *path, const char *text, size_t len);
  * must be synth_init'ed again after a successful reload. */
 int song_reload(song *cur, const char *path, const char *text, size_t len);
 
-/* The same from a file; a file that cannot be read is one error. */
+/* The same from a file; a file that cannot be read is one error. The engine does no file I/O:
+ * this one is the host's (editor/song_file.c). */
 int song_load_file(song *out, const char *path);
 
 double song_length_seconds(const song *s);
