@@ -1,6 +1,7 @@
 /* bench_synth: figures for docs/perf.md, printed, never asserted: real-time factor of
  * rendering the whole song on one core, the song's binary size, and the synth's code size
- * in the release toolchain (when i686-w64-mingw32-gcc is installed). Optionally writes the
+ * in the release toolchain (when i686-w64-mingw32-gcc is installed), for the release's scalar
+ * code and for the vector code this build runs. Optionally writes the
  * render as a WAV (--wav FILE) and prints levels per scene-length section (--sections S).
  *   bench_synth [SONG] [--wav FILE] [--sections SECONDS] [--runs N] [--solo INSTRUMENT] */
 #include <stdio.h>
@@ -46,16 +47,16 @@ static int write_wav(const char *path, const float *st, int frames)
     return fclose(f);
 }
 
-/* size of .text and .rdata of one file compiled for the release, and of the part of it in
- * the function `part` */
-static void code_size(const char *src, const char *part)
+/* size of .text and .rdata of one file compiled for the release (with `flags` added), and of
+ * the part of it in the function `part` */
+static void code_size(const char *src, const char *flags, const char *part)
 {
-    char cmd[512];
+    char cmd[640];
     snprintf(cmd, sizeof cmd,
              "i686-w64-mingw32-gcc -std=c11 -Os -msse2 -mfpmath=sse -fno-asynchronous-unwind-tables -fno-ident "
-             "-fno-math-errno -ffunction-sections -Iengine -c %s -o /tmp/bench_synth_size.o 2>&1 && "
+             "-fno-math-errno -ffunction-sections -Iengine %s -c %s -o /tmp/bench_synth_size.o 2>&1 && "
              "i686-w64-mingw32-size -A /tmp/bench_synth_size.o",
-             src);
+             flags, src);
     FILE *p = popen(cmd, "r");
     if (!p) {
         printf("  %s: cannot run the cross compiler\n", src);
@@ -78,9 +79,9 @@ static void code_size(const char *src, const char *part)
     if (pclose(p) != 0 || !ok)
         printf("  %s: i686-w64-mingw32-gcc not available (apt-get install gcc-mingw-w64-i686)\n", src);
     else
-        printf("  code (i686-w64-mingw32-gcc -Os): %s %ld bytes code + %ld bytes constants = %ld,\n"
+        printf("  code (i686-w64-mingw32-gcc -Os%s%s): %s %ld bytes code + %ld bytes constants = %ld,\n"
                "    of which %s %ld: the synth itself %ld\n",
-               src, text, rdata, text + rdata, part, in_part, text + rdata - in_part);
+               *flags ? " " : "", flags, src, text, rdata, text + rdata, part, in_part, text + rdata - in_part);
 }
 
 int main(int argc, char **argv)
@@ -132,7 +133,9 @@ int main(int argc, char **argv)
     size_t n = song_to_binary(&s, bin, sizeof bin);
     printf("  song binary form: %zu bytes\n", n);
     printf("  synth state: %zu bytes (heap or .bss)\n", sizeof(synth));
-    code_size("engine/synth.c", "song_from_binary");
+    /* -Os selects the release's scalar code (SYNTH_SMALL); the vector code for comparison */
+    code_size("engine/synth.c", "", "song_from_binary");
+    code_size("engine/synth.c", "-DSYNTH_SMALL=0", "song_from_binary");
 
     int per = (int)(section * SYNTH_RATE);
     for (int a = 0; per > 0 && a < frames; a += per) {

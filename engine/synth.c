@@ -1,7 +1,8 @@
 /* synth: the sequencer, the voices, the effect buses and the limiter, plus the binary song
  * reader: everything the release needs to play music. Work happens in blocks of SYNTH_BLOCK
  * frames: envelopes, modulation and coefficients once a block, oscillators and filters once a
- * sample. Written small (the release counts bytes) and in four-sample vectors (speed). */
+ * sample. Written small (the release counts bytes) and in four-sample vectors (speed); the
+ * release's build (SYNTH_SMALL) runs the voices as scalar loops that give the same samples. */
 #include <string.h>
 #include "synth.h"
 #include "hlmath.h"
@@ -15,46 +16,58 @@ typedef int32_t v4i __attribute__((vector_size(16), may_alias));
 #define ALIGN __attribute__((aligned(16)))
 #define NOINLINE __attribute__((noinline)) /* where inlining makes the release's code bigger */
 
-static v4 frac4(v4 q) { return q - __builtin_convertvector(__builtin_convertvector(q, v4i), v4); } /* q >= 0 */
-static v4 abs4(v4 x) { return (v4)((v4i)x & 0x7fffffff); }
+/* SYNTH_SMALL picks the release's code: scalar loops where the editor's build has vectors,
+ * the same samples in fewer bytes, a few times slower. The release compiles with -Os, which
+ * predefines __OPTIMIZE_SIZE__; -DSYNTH_SMALL=0 or 1 chooses either way. */
+#ifndef SYNTH_SMALL
+#ifdef __OPTIMIZE_SIZE__
+#define SYNTH_SMALL 1
+#else
+#define SYNTH_SMALL 0
+#endif
+#endif
+
 static float exp2_(float x) { return m_exp(x * 0.69314718f); }
+/* m_clamp as maxss and minss rather than branches: the same for numbers and bounds not zero */
+static float clamp_(float x, float lo, float hi) { return m_min(m_max(x, lo), hi); }
 
 /* ---- parameter units ---- */
 
-/* a + b x, or a e^(b x); EXP0 is 0 at byte 0 */
-enum { MAP_LIN, MAP_EXP, MAP_EXP0 };
-static const struct { uint8_t kind; float a, b; } maps[] = {
-    { MAP_LIN, 0.0f, 1.0f },                      /* 0 whole numbers */
-    { MAP_LIN, 0.0f, 1.0f / 255.0f },             /* 1 0..1 */
-    { MAP_LIN, -128.0f, 1.0f },                   /* 2 semitones */
-    { MAP_LIN, 0.0f, 100.0f / 255.0f },           /* 3 cents */
-    { MAP_LIN, -64.0f, 0.5f },                    /* 4 halves */
-    { MAP_EXP0, 0.00096438838f, 0.036261183f },   /* 5 seconds, 1 ms..10 s */
-    { MAP_EXP, 20.0f, 0.027089236f },             /* 6 Hz, 20..20000 */
-    { MAP_LIN, -8.0f, 1.0f / 16.0f },             /* 7 octaves */
-    { MAP_EXP, 0.02f, 0.027089236f },             /* 8 LFO Hz, 0.02..20 */
-    { MAP_LIN, 0.0f, 4.0f / 255.0f },             /* 9 LFO octaves */
-    { MAP_EXP0, 0.001f, 0.034538776f },           /* 10 gain: byte 200 is 0 dB, 0.3 dB a byte */
-    { MAP_LIN, -128.0f / 127.0f, 1.0f / 127.0f }, /* 11 pan */
-    { MAP_LIN, 0.0f, 0.95f / 255.0f },            /* 12 feedback */
+/* a + b x below MAP_EXP, a e^(b x) from it, and from MAP_EXP0 on 0 at byte 0: the kind follows
+ * from the index, which saves a byte (padded to four) per entry and a load. */
+enum { MAP_EXP = 9, MAP_EXP0 = 11 };
+static const struct { float a, b; } maps[] = {
+    { 0.0f, 1.0f },                      /* 0 whole numbers */
+    { 0.0f, 1.0f / 255.0f },             /* 1 0..1 */
+    { -128.0f, 1.0f },                   /* 2 semitones */
+    { 0.0f, 100.0f / 255.0f },           /* 3 cents */
+    { -64.0f, 0.5f },                    /* 4 halves */
+    { -8.0f, 1.0f / 16.0f },             /* 5 octaves */
+    { 0.0f, 4.0f / 255.0f },             /* 6 LFO octaves */
+    { -128.0f / 127.0f, 1.0f / 127.0f }, /* 7 pan */
+    { 0.0f, 0.95f / 255.0f },            /* 8 feedback */
+    { 20.0f, 0.027089236f },             /* 9 Hz, 20..20000 */
+    { 0.02f, 0.027089236f },             /* 10 LFO Hz, 0.02..20 */
+    { 0.00096438838f, 0.036261183f },    /* 11 seconds, 1 ms..10 s */
+    { 0.001f, 0.034538776f },            /* 12 gain: byte 200 is 0 dB, 0.3 dB a byte */
 };
 
 static const uint8_t param_map[SP_COUNT] = {
     [SP_DETUNE] = 3, [SP_SPREAD] = 1, [SP_PW] = 1, [SP_SEMI2] = 2, [SP_FINE2] = 4, [SP_LEVEL2] = 1,
-    [SP_TUNE] = 2, [SP_ATTACK] = 5, [SP_DECAY] = 5, [SP_SUSTAIN] = 1, [SP_RELEASE] = 5,
-    [SP_MATTACK] = 5, [SP_MDECAY] = 5, [SP_MSUSTAIN] = 1, [SP_MRELEASE] = 5, [SP_CUTOFF] = 6,
-    [SP_RESO] = 1, [SP_ENVCUT] = 7, [SP_ENVPITCH] = 4, [SP_KEYTRACK] = 1, [SP_LFORATE] = 8,
-    [SP_LFOPITCH] = 3, [SP_LFOCUT] = 9, [SP_DRIVE] = 1, [SP_GAIN] = 10, [SP_PAN] = 11,
-    [SP_DELAY] = 1, [SP_REVERB] = 1, [SP_FEEDBACK] = 12, [SP_DELAY_DAMP] = 1, [SP_REVERB_TIME] = 5,
-    [SP_REVERB_DAMP] = 1, [SP_MASTER_GAIN] = 10,
+    [SP_TUNE] = 2, [SP_ATTACK] = 11, [SP_DECAY] = 11, [SP_SUSTAIN] = 1, [SP_RELEASE] = 11,
+    [SP_MATTACK] = 11, [SP_MDECAY] = 11, [SP_MSUSTAIN] = 1, [SP_MRELEASE] = 11, [SP_CUTOFF] = 9,
+    [SP_RESO] = 1, [SP_ENVCUT] = 5, [SP_ENVPITCH] = 4, [SP_KEYTRACK] = 1, [SP_LFORATE] = 10,
+    [SP_LFOPITCH] = 3, [SP_LFOCUT] = 6, [SP_DRIVE] = 1, [SP_GAIN] = 12, [SP_PAN] = 7,
+    [SP_DELAY] = 1, [SP_REVERB] = 1, [SP_FEEDBACK] = 8, [SP_DELAY_DAMP] = 1, [SP_REVERB_TIME] = 11,
+    [SP_REVERB_DAMP] = 1, [SP_MASTER_GAIN] = 12,
 };
 
 float synth_param_value(int param, float byte)
 {
     int k = param_map[param];
-    if (maps[k].kind == MAP_LIN)
+    if (k < MAP_EXP)
         return maps[k].a + maps[k].b * byte;
-    return maps[k].kind == MAP_EXP0 && byte < 0.5f ? 0.0f : maps[k].a * m_exp(maps[k].b * byte);
+    return k >= MAP_EXP0 && byte < 0.5f ? 0.0f : maps[k].a * m_exp(maps[k].b * byte);
 }
 
 /* What the synth keeps of a parameter: its unit, except for envelope times, which become what
@@ -134,7 +147,7 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
         v = own;
     else if (!v)
         v = old;
-    int vi = (int)(v - sy->voice), u = (int)m_clamp(c[SP_UNISON], 1, 4);
+    int vi = (int)(v - sy->voice), u = (int)clamp_(c[SP_UNISON], 1, 4);
     if (!v->stage[0]) { /* a silent voice starts clean; a stolen one keeps its phases (no click) */
         memset(v, 0, sizeof *v);
         memset(&sy->fs[0][2 * vi], 0, 8);
@@ -177,6 +190,52 @@ static void env_step(float *l, uint8_t *stage, const float *c)
     if (*stage == 3)
         *l *= c[3];
 }
+
+#if SYNTH_SMALL
+/* The release's oscillators: one sample at a time, the same operations in the same order as
+ * the vector code below, so both builds give the same samples (the vector constants and the
+ * four-way branches cost about 600 bytes). */
+static float frac1(float q) { return q - (float)(int32_t)q; } /* q >= 0 */
+
+static float saw1(float q, float dp, float idt)
+{
+    float y = q + q - 1.0f, t1 = q * idt, t2 = (q - 1.0f) * idt;
+    if (q < dp)
+        y -= t1 + t1 - t1 * t1 - 1.0f;
+    else if (q > 1.0f - dp)
+        y -= t2 * t2 + t2 + t2 + 1.0f;
+    return y;
+}
+
+NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float (*t)[SYNTH_BLOCK])
+{
+    float idt = 1.0f / dp, p0 = v->phase[k];
+    int w = v->wave[k];
+    for (int i = 0; i < SYNTH_BLOCK; i++) {
+        float q = frac1(p0 + dp * (float)(i + 1)), x = q + q - 1.0f, y = saw1(q, dp, idt);
+        if (w == SYNTH_WAVE_SQUARE)
+            y -= saw1(frac1(q + pw), dp, idt);
+        else if (w == SYNTH_WAVE_TRIANGLE)
+            y = 1.0f - 2.0f * m_abs(x);
+        else if (w == SYNTH_WAVE_SINE) {
+            y = 4.0f * x * (1.0f - m_abs(x));
+            y *= 0.775f + 0.225f * m_abs(y);
+        } else if (w != SYNTH_WAVE_SAW) { /* noise, as in the vector code also for waves out of range */
+            uint32_t n = v->noise;
+            n ^= n << 13;
+            n ^= n >> 17;
+            n ^= n << 5;
+            v->noise = n;
+            y = (float)(int32_t)n * (1.0f / 2147483648.0f);
+        }
+        t[0][i] += y * v->gl[k];
+        t[1][i] += y * v->gr[k];
+    }
+    v->phase[k] = m_fract(p0 + SYNTH_BLOCK * dp);
+}
+#else
+static v4 frac4(v4 q) { return q - __builtin_convertvector(__builtin_convertvector(q, v4i), v4); } /* q >= 0 */
+static v4 abs4(v4 x) { return (v4)((v4i)x & 0x7fffffff); }
 
 /* A saw at phases q with its jumps rounded (PolyBLEP), four samples at once; the rounding is
  * only worked out for the few groups of four that have a jump near them. */
@@ -221,9 +280,11 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
     v->phase[k] = m_fract(p0 + SYNTH_BLOCK * dp);
 }
 
+#endif
+
 /* A voice's block: envelopes, pitch and oscillators into its two lanes, and the lanes'
  * coefficients for lanes_block. */
-NOINLINE static void voice_block(synth *sy, int vi, float time)
+NOINLINE static void voice_block(synth *sy, int vi, float time, float (*acc)[4][SYNTH_BLOCK])
 {
     synth_voice *v = &sy->voice[vi];
     const float *c = sy->val[v->instr];
@@ -243,7 +304,9 @@ NOINLINE static void voice_block(synth *sy, int vi, float time)
                 exp2_((note + c[SP_ENVPITCH] * mod + lfo * c[SP_LFOPITCH] * 0.01f) * (1.0f / 12.0f));
     float t[2][SYNTH_BLOCK] ALIGN = { { 0 } }, drive = c[SP_DRIVE] * 8.0f;
     for (int j = 0; j < v->nosc; j++)
-        osc_block(v, j, m_min(inc * v->ratio[j], 0.45f), m_clamp(c[SP_PW], 0.02f, 0.98f), t);
+        osc_block(v, j, m_min(inc * v->ratio[j], 0.45f), clamp_(c[SP_PW], 0.02f, 0.98f), t);
+#if !SYNTH_SMALL
+    (void)acc;
     for (int i = 0; i < 2 * SYNTH_BLOCK && drive > 0.0f; i += 4) { /* drive: soft saturation, before the filter */
         v4 q = V4(t[0] + i);
         V4(t[0] + i) = q * (1.0f + drive) / (1.0f + drive * abs4(q));
@@ -252,13 +315,14 @@ NOINLINE static void voice_block(synth *sy, int vi, float time)
         sy->lane[i][2 * vi] = t[0][i];
         sy->lane[i][2 * vi + 1] = t[1][i];
     }
+#endif
     /* Zavalishin's topology-preserving SVF (stable at any cutoff and resonance) as the recurrence
      * of its two states, s' = A s + B x; band = (s1 + s1') / 2, low = (s2 + s2') / 2. With the
      * filter off, w = 0 holds the states at 0 and the output is the input. */
     static const float modes[SYNTH_FILTER_COUNT][3] = { { 1, 0, 0 }, { 0, 0, 0.5f }, { 0, 0.5f, 0 }, { 1, -0.5f, -0.5f } };
     int mode = (int)c[SP_FILTER] & 3;
     float oct = c[SP_ENVCUT] * mod + c[SP_LFOCUT] * lfo + c[SP_KEYTRACK] * (note - 60.0f) * (1.0f / 12.0f);
-    float hz = m_clamp(c[SP_CUTOFF] * exp2_(oct), 10.0f, 0.45f * SYNTH_RATE);
+    float hz = clamp_(c[SP_CUTOFF] * exp2_(oct), 10.0f, 0.45f * SYNTH_RATE);
     float w = mode ? m_tan(M_PI_F / SYNTH_RATE * hz) : 0.0f, r = 2.0f - 1.96f * c[SP_RESO];
     float f1 = 1.0f / (1.0f + w * (w + r)), f2 = w * f1;
     k[0] = f1 + f1 - 1.0f;
@@ -269,18 +333,36 @@ NOINLINE static void voice_block(synth *sy, int vi, float time)
     k[5] = modes[mode][0];
     k[6] = modes[mode][1] * r;
     k[7] = modes[mode][2];
-    float pan = m_clamp(c[SP_PAN], -1.0f, 1.0f);
+    float pan = clamp_(c[SP_PAN], -1.0f, 1.0f);
     for (int ch = 0; ch < 2; ch++) {
         float gain = v->stage[0] ? c[SP_GAIN] * m_min(1.0f, ch ? 1.0f + pan : 1.0f - pan) : 0.0f;
         k[LK_L] = ch ? 0.0f : gain;
         k[LK_R] = ch ? gain : 0.0f;
         k[LK_DELAY] = gain * 0.5f * c[SP_DELAY];
         k[LK_REVERB] = gain * 0.5f * c[SP_REVERB];
+#if SYNTH_SMALL
+        /* the release runs drive, filter and amplitude here, a channel at a time, and adds into
+         * acc[bus][lane & 3] in the order lanes_block adds its vectors' elements: the same sums
+         * without the lane buffers. Lanes it skips (silent voices) only ever add zeros there. */
+        float *s1 = &sy->fs[0][2 * vi + ch], *s2 = &sy->fs[1][2 * vi + ch];
+        for (int i = 0; i < SYNTH_BLOCK; i++) {
+            float x = t[ch][i], p1 = *s1, p2 = *s2;
+            if (drive > 0.0f)
+                x = x * (1.0f + drive) / (1.0f + drive * m_abs(x));
+            *s1 = k[0] * p1 + k[1] * (p2 - x);
+            *s2 = k[2] * p1 + k[3] * p2 + k[4] * x;
+            float y = (k[5] * x + k[6] * (p1 + *s1) + k[7] * (p2 + *s2)) * (k[LK_A0] + (float)(i + 1) * k[LK_DA]);
+            for (int j = 0; j < 4; j++)
+                acc[j][(2 * vi + ch) & 3][i] += y * k[LK_L + j];
+        }
+#else
         for (int j = 0; j < LK_COUNT; j++)
             sy->lk[j][2 * vi + ch] = k[j];
+#endif
     }
 }
 
+#if !SYNTH_SMALL
 static float hsum(v4 x) { return (x[0] + x[1]) + (x[2] + x[3]); }
 
 /* All voices at once, a lane per voice channel, so that the filters' chains overlap: filter,
@@ -309,6 +391,7 @@ static void lanes_block(synth *sy, int lanes, float (*mix)[SYNTH_BLOCK], float *
         rsend[i] = hsum(sv) + 1e-20f;
     }
 }
+#endif
 
 /* ---- one block: automation, notes, voices, effects, limiter ---- */
 
@@ -344,16 +427,29 @@ static void render_block(synth *sy)
     }
     for (; sy->next < sy->nevents && sy->event[sy->next].block <= b; sy->next++)
         note_on(sy, &sy->event[sy->next]);
+    float mix[2][SYNTH_BLOCK], send[2][SYNTH_BLOCK], y[SYNTH_REVERB_LINES][SYNTH_BLOCK] ALIGN;
+#if SYNTH_SMALL
+    float acc[4][4][SYNTH_BLOCK]; /* the release's sums: left, right, delay, reverb; by lane & 3 */
+    memset(acc, 0, sizeof acc);
+#else
+    float (*acc)[4][SYNTH_BLOCK] = NULL;
+#endif
     for (int i = 0; i < SYNTH_VOICES; i++)
         if (sy->voice[i].stage[0]) {
-            voice_block(sy, i, b * (SYNTH_BLOCK / (float)SYNTH_RATE));
+            voice_block(sy, i, b * (SYNTH_BLOCK / (float)SYNTH_RATE), acc);
             lanes = 4 * (i >> 1) + 4; /* lanes 4g..4g+3 hold voices 2g and 2g+1 */
         }
-    float mix[2][SYNTH_BLOCK], send[2][SYNTH_BLOCK], y[SYNTH_REVERB_LINES][SYNTH_BLOCK] ALIGN;
+#if SYNTH_SMALL
+    for (int i = 0; i < SYNTH_BLOCK; i++)
+        for (int j = 0; j < 4; j++) /* as hsum, and the sends' bias as lanes_block's */
+            (j < 2 ? mix[j] : send[j - 2])[i] = (acc[j][0][i] + acc[j][1][i]) + (acc[j][2][i] + acc[j][3][i]) + (j < 2 ? 0.0f : 1e-20f);
+    (void)lanes;
+#else
     lanes_block(sy, lanes, mix, send[0], send[1]);
+#endif
 
     /* ping-pong delay: the send enters on the left, each repeat crosses over, darker */
-    int dp = sy->delay_pos, dt = (int)m_clamp(mc[SP_DELAY_TIME] * sy->frames_per_step, SYNTH_BLOCK, SYNTH_DELAY_LEN - SYNTH_BLOCK);
+    int dp = sy->delay_pos, dt = (int)clamp_(mc[SP_DELAY_TIME] * sy->frames_per_step, SYNTH_BLOCK, SYNTH_DELAY_LEN - SYNTH_BLOCK);
     const float *dl = sy->delay[0] + ((dp - dt) & (SYNTH_DELAY_LEN - 1)), *dr = sy->delay[1] + (dl - sy->delay[0]);
     for (int i = 0; i < SYNTH_BLOCK; i++) {
         mix[0][i] += dl[i];
