@@ -34,7 +34,7 @@ HOTLOOP  := $(BUILD)/hotloop
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 DEPS_OK  := build/.deps-ok
 
-.PHONY: all run test test-unit san fuzz golden bench deps clean
+.PHONY: all run test test-unit san fuzz golden bench deps clean export
 all: $(DEPS_OK) $(HOTLOOP)
 
 deps $(DEPS_OK): scripts/deps.sh
@@ -57,6 +57,11 @@ $(LIB): $(LIB_OBJ)
 
 $(HOTLOOP): $(BUILD)/editor/main.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)
+
+# the release: demo.exe (Win32) and demo (Linux) in build/release, from the bundled demo
+include player/player.mk
+export: all
+	$(HOTLOOP) export
 
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)

@@ -8,6 +8,7 @@
 #include "diag.h"
 #include "controls.h"
 #include "edit.h"
+#include "export.h"
 #include "fsio.h"
 #include "image.h"
 #include "midi_import.h"
@@ -44,6 +45,10 @@ static const char usage[] =
     "  sheet [--project DIR] [--every S] [--cols N] [--size WxH] --out FILE.png\n"
     "                       a contact sheet: one frame every S seconds (default 8) in one PNG\n"
     "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n"
+    "  export [DIR] [--out OUTDIR]\n"
+    "                       freezes the project into OUTDIR/demo.exe (Win32, no C runtime) and\n"
+    "                       OUTDIR/demo (Linux, for checks), default build/release; prints where\n"
+    "                       the bytes go; fails over the 128 KiB budget (docs/export.md)\n"
     "  import-midi FILE.mid [--out SONG.txt]\n"
     "                       a Standard MIDI File as song text (docs/song.md), on stdout by default\n"
     "\n"
@@ -529,6 +534,26 @@ static int cmd_import_midi(int argc, char **argv)
     return rc;
 }
 
+static int cmd_export(int argc, char **argv)
+{
+    export_opts e = { 0 };
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "--out") && i + 1 < argc)
+            e.out = argv[++i];
+        else if (argv[i][0] == '-')
+            return bad_usage("unknown option '%s'", argv[i]);
+        else if (!e.project)
+            e.project = argv[i];
+        else
+            return bad_usage("export takes one project directory, got a second: '%s'", argv[i]);
+    }
+    /* the players are built from hotloop's own sources, where the bundled demo lives */
+    e.src_root = fsio_default_project();
+    if (!e.project)
+        e.project = e.src_root;
+    return export_run(&e) ? EXIT_RUNTIME : EXIT_OK;
+}
+
 static int cmd_expand(int argc, char **argv)
 {
     if (argc != 3)
@@ -561,6 +586,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "expand"))
         return cmd_expand(argc, argv);
+    if (!strcmp(argv[1], "export"))
+        return cmd_export(argc, argv);
     if (!strcmp(argv[1], "import-midi"))
         return cmd_import_midi(argc, argv);
     if (!strcmp(argv[1], "edit"))

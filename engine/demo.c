@@ -1,11 +1,15 @@
 /* demo: opens a project, dispatches frame(t) to the scene playing at t and fades
  * between scenes. */
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "clock.h"
 #include "diag.h"
 #include "demo.h"
+#ifdef HL_PLAYER
+#include "frozen.h"
+#else
+#include <stdio.h>
+#include "clock.h"
+#endif
 
 struct demo {
     project proj;
@@ -19,6 +23,91 @@ struct demo {
     program fade;
 };
 
+#ifdef HL_PLAYER
+static float read_float(const uint8_t **q)
+{
+    float f;
+    memcpy(&f, *q, 4);
+    *q += 4;
+    return f;
+}
+
+/* a frozen parameter set (engine/frozen.h) into the set evaluation reads as usual */
+static int unfreeze_params(param_set *ps, const uint8_t *q)
+{
+    int count = *q++;
+    ps->items = calloc((size_t)count + 1, sizeof *ps->items);
+    if (!ps->items)
+        return -1;
+    ps->count = ps->cap = count;
+    for (int i = 0; i < count; i++) {
+        param *p = &ps->items[i];
+        for (int k = 0; (p->name[k] = (char)*q++) != 0; k++)
+            ;
+        p->type = (param_type)*q++;
+        int n = param_components(p->type);
+        for (int c = 0; c < n; c++)
+            p->value[c] = read_float(&q);
+        p->nkeys = *q++;
+        if (p->nkeys && !(p->keys = calloc((size_t)p->nkeys, sizeof *p->keys)))
+            return -1;
+        for (int k = 0; k < p->nkeys; k++) {
+            p->keys[k].time = read_float(&q);
+            for (int c = 0; c < n; c++)
+                p->keys[k].value[c] = read_float(&q);
+            p->keys[k].mode = (interp)*q++;
+        }
+    }
+    return 0;
+}
+
+/* The release: scenes, parameters and shaders come from the frozen table. */
+demo *demo_open(const demo_desc *d)
+{
+    demo *dm = calloc(1, sizeof *dm);
+    if (!dm)
+        return NULL;
+    dm->width = d->width > 0 ? d->width : 640;
+    dm->height = d->height > 0 ? d->height : 360;
+    dm->proj.fade = frozen.fade;
+    dm->scenes = calloc((size_t)frozen.nscenes, sizeof *dm->scenes);
+    dm->proj.scenes = calloc((size_t)frozen.nscenes, sizeof *dm->proj.scenes);
+    if (!dm->scenes || !dm->proj.scenes)
+        goto fail;
+    dm->count = dm->proj.count = frozen.nscenes;
+    gl.GenVertexArrays(1, &dm->empty_vao);
+    memcpy(dm->fade.path[STAGE_VERTEX], "fullscreen.vert", sizeof "fullscreen.vert");
+    memcpy(dm->fade.path[STAGE_FRAGMENT], "fade.frag", sizeof "fade.frag");
+    int failed = program_build(&dm->fade, NULL, NULL) != 0;
+    float t = 0.0f; /* accumulated in float as project_parse does, so the starts are the editor's */
+    for (int i = 0; i < dm->count; i++) {
+        const frozen_scene *fs = &frozen.scenes[i];
+        scene_ctx *c = &dm->scenes[i];
+        dm->proj.scenes[i].start = c->start = t;
+        dm->proj.scenes[i].length = c->length = fs->length;
+        t += fs->length;
+        c->def = scene_find(fs->name);
+        c->name = fs->name;
+        c->width = dm->width;
+        c->height = dm->height;
+        c->root = "";
+        c->empty_vao = dm->empty_vao;
+        if (!c->def || unfreeze_params(&c->params, fs->params) ||
+            !(c->state = calloc(1, c->def->state_size ? c->def->state_size : 1)) ||
+            (c->def->init && c->def->init(c))) {
+            failed = 1;
+            break;
+        }
+    }
+    dm->proj.length = t;
+    if (failed)
+        goto fail;
+    return dm;
+fail:
+    demo_close(dm);
+    return NULL;
+}
+#else
 static char *read_text(demo *dm, const char *path, size_t *len)
 {
     char *text = dm->read(dm->read_user, path, len);
@@ -70,17 +159,6 @@ static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
     return c->def->init ? c->def->init(c) : 0;
 }
 
-static void close_scene(scene_ctx *c)
-{
-    if (c->def && c->def->release && c->state)
-        c->def->release(c);
-    for (int i = 0; i < c->nprogs; i++)
-        program_free(&c->progs[i]);
-    params_free(&c->params);
-    free(c->state);
-    memset(c, 0, sizeof *c);
-}
-
 demo *demo_open(const demo_desc *d)
 {
     demo *dm = calloc(1, sizeof *dm);
@@ -121,6 +199,19 @@ demo *demo_open(const demo_desc *d)
 fail:
     demo_close(dm);
     return NULL;
+}
+
+#endif /* HL_PLAYER */
+
+static void close_scene(scene_ctx *c)
+{
+    if (c->def && c->def->release && c->state)
+        c->def->release(c);
+    for (int i = 0; i < c->nprogs; i++)
+        program_free(&c->progs[i]);
+    params_free(&c->params);
+    free(c->state);
+    memset(c, 0, sizeof *c);
 }
 
 void demo_resize(demo *dm, int width, int height)
@@ -213,6 +304,7 @@ void demo_close(demo *dm)
     free(dm);
 }
 
+#ifndef HL_PLAYER /* hot reload: the editor only */
 static int ends_with(const char *s, const char *suffix)
 {
     size_t n = strlen(s), k = strlen(suffix);
@@ -369,3 +461,4 @@ int demo_file_changed(demo *dm, const char *path, demo_reload *out)
         *out = r;
     return ours;
 }
+#endif /* HL_PLAYER */

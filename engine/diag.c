@@ -1,4 +1,5 @@
 /* diag: formats gcc-style messages and hands them to the host's sink. */
+#ifndef HL_PLAYER /* the release has no messages (diag.h) */
 #include <stdarg.h>
 #include <stdio.h>
 #include "diag.h"
@@ -56,3 +57,4 @@ void diag_report(diag_level level, const char *file, int line, int col, const ch
     if (g_observer)
         g_observer(g_observer_user, level, buf);
 }
+#endif /* HL_PLAYER */

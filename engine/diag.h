@@ -11,6 +11,16 @@
 
 typedef enum diag_level { DIAG_NONE, DIAG_ERROR, DIAG_WARNING, DIAG_NOTE, DIAG_LEVEL_COUNT } diag_level;
 
+#ifdef HL_PLAYER
+/* The release says nothing: every report compiles away, its text included. */
+typedef void (*diag_sink)(void *user, diag_level level, const char *line);
+static inline void diag_report(diag_level level, const char *file, int line, int col, const char *fmt, ...)
+{
+    (void)level, (void)file, (void)line, (void)col, (void)fmt;
+}
+#define diag_error(file, line, ...) diag_report(DIAG_ERROR, file, line, 0, __VA_ARGS__)
+static inline int diag_error_count(void) { return 0; }
+#else
 /* Where messages go: the host installs a sink (stderr, the editor's panel, a test
  * buffer). The line passed to the sink is complete, without a trailing newline. */
 typedef void (*diag_sink)(void *user, diag_level level, const char *line);
@@ -25,5 +35,7 @@ void diag_report(diag_level level, const char *file, int line, int col, const ch
 
 /* errors reported since start (tests and exit codes read it) */
 int diag_error_count(void);
+
+#endif /* HL_PLAYER */
 
 #endif

@@ -4,13 +4,18 @@
 #include "clock.h"
 #include "diag.h"
 #include "program.h"
+#ifdef HL_PLAYER
+#include "frozen.h"
+#endif
 
-static const char *const stage_prelude[STAGE_COUNT] = {
+const char *const program_prelude[STAGE_COUNT] = {
     "#version 330 core\n#define VERTEX_SHADER 1\n",
     "#version 330 core\n#define GEOMETRY_SHADER 1\n",
     "#version 330 core\n#define FRAGMENT_SHADER 1\n",
 };
+#ifndef HL_PLAYER
 static const char *const stage_name[STAGE_COUNT] = { "vertex", "geometry", "fragment" };
+#endif
 static const GLenum stage_type[STAGE_COUNT] = { GL_VERTEX_SHADER, GL_GEOMETRY_SHADER, GL_FRAGMENT_SHADER };
 static const char *const std_names[U_COUNT] = {
 #define HL_U_NAME(e, s) s,
@@ -18,6 +23,55 @@ static const char *const std_names[U_COUNT] = {
 #undef HL_U_NAME
 };
 
+#ifdef HL_PLAYER
+/* The release: sources come from the frozen table by the names the scene passed; a
+ * failure has no message to give, only the result. */
+static const frozen_shader *frozen_find(int stage, const char *name)
+{
+    for (int i = 0; i < frozen.nshaders; i++)
+        if (frozen.shaders[i].stage == stage && !strcmp(frozen.shaders[i].name, name))
+            return &frozen.shaders[i];
+    return NULL;
+}
+
+int program_build(program *p, hl_read_fn read, void *user)
+{
+    (void)read, (void)user;
+    GLuint prog = gl.CreateProgram();
+    GLint ok = 1, status = 0;
+    for (int s = 0; s < STAGE_COUNT; s++) {
+        if (!p->path[s][0])
+            continue;
+        const frozen_shader *f = frozen_find(s, p->path[s]);
+        if (!f)
+            return -1;
+        const char *text[256];
+        text[0] = program_prelude[s];
+        for (int i = 0; i < f->npieces; i++)
+            text[i + 1] = frozen.pieces[f->pieces[i]];
+        GLuint sh = gl.CreateShader(stage_type[s]);
+        gl.ShaderSource(sh, f->npieces + 1, text, NULL);
+        gl.CompileShader(sh);
+        gl.GetShaderiv(sh, GL_COMPILE_STATUS, &status);
+        ok &= status;
+        gl.AttachShader(prog, sh);
+        gl.DeleteShader(sh);
+    }
+    static const char *const attrs[] = { "a_pos", "a_normal", "a_uv", "a_pos2", "a_normal2" };
+    for (int a = 0; a < 5; a++)
+        gl.BindAttribLocation(prog, (GLuint)a, attrs[a]);
+    gl.LinkProgram(prog);
+    gl.GetProgramiv(prog, GL_LINK_STATUS, &status);
+    if (!ok || !status) {
+        gl.DeleteProgram(prog);
+        return -1;
+    }
+    p->id = prog;
+    for (int u = 0; u < U_COUNT; u++)
+        p->loc[u] = gl.GetUniformLocation(prog, std_names[u]);
+    return 0;
+}
+#else
 static char *info_log(GLuint obj, int is_program)
 {
     GLint len = 0;
@@ -50,7 +104,7 @@ int program_build(program *p, hl_read_fn read, void *user)
     for (int s = 0; s < STAGE_COUNT && ok; s++) {
         if (!p->path[s][0])
             continue;
-        if (shader_expand(&src[s], p->path[s], stage_prelude[s], read, user)) {
+        if (shader_expand(&src[s], p->path[s], program_prelude[s], read, user)) {
             ok = 0;
             break;
         }
@@ -113,6 +167,8 @@ int program_build(program *p, hl_read_fn read, void *user)
     return 0;
 }
 
+#endif /* HL_PLAYER */
+
 void program_bind_params(program *p, const param_set *ps)
 {
     free(p->param_loc);
@@ -168,6 +224,7 @@ void program_set_params(const program *p, const param_set *ps, float t)
     }
 }
 
+#ifndef HL_PLAYER
 int program_uses_file(const program *p, const char *path)
 {
     for (int s = 0; s < STAGE_COUNT; s++)
@@ -175,13 +232,16 @@ int program_uses_file(const program *p, const char *path)
             return 1;
     return 0;
 }
+#endif
 
 void program_free(program *p)
 {
     if (p->id)
         gl.DeleteProgram(p->id);
+#ifndef HL_PLAYER
     for (int s = 0; s < STAGE_COUNT; s++)
         shader_src_free(&p->src[s]);
+#endif
     free(p->param_loc);
     memset(p, 0, sizeof *p);
 }

@@ -32,6 +32,11 @@ typedef struct program {
     double build_ms;              /* compile + link time of the last build attempt */
 } program;
 
+/* the lines put before every shader of a stage: "#version 330 core" and VERTEX_SHADER,
+ * GEOMETRY_SHADER or FRAGMENT_SHADER defined to 1 (the export strips them from the frozen
+ * sources, and the release puts them back) */
+extern const char *const program_prelude[STAGE_COUNT];
+
 /* compiles and links; on success replaces p->id, on failure keeps it and reports
  * path:line:col errors through diag. Returns 0 on success. */
 int program_build(program *p, hl_read_fn read, void *user);

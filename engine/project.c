@@ -5,6 +5,7 @@
 #include "params.h"
 #include "project.h"
 
+#ifndef HL_PLAYER /* the release has its scenes frozen (engine/frozen.h): no parser */
 enum { PSEC_NONE, PSEC_PROJECT, PSEC_SCENES };
 
 typedef struct project_parser {
@@ -167,6 +168,8 @@ int project_parse(project *out, const char *path, const char *text, size_t len)
     out->length = t;
     return pp.scan.errors;
 }
+
+#endif /* HL_PLAYER */
 
 int project_scene_at(const project *p, float t, float *local_t)
 {

@@ -15,8 +15,12 @@ program *scene_program(scene_ctx *c, const char *vs, const char *gs, const char 
     const char *names[STAGE_COUNT] = { vs, gs, fs };
     for (int s = 0; s < STAGE_COUNT; s++)
         if (names[s])
+#ifdef HL_PLAYER /* the frozen shaders go by the name alone */
+            memcpy(p->path[s], names[s], strlen(names[s]) + 1);
+#else
             snprintf(p->path[s], sizeof p->path[s], "%s%sshaders/%s", c->root ? c->root : "",
                      c->root && c->root[0] ? "/" : "", names[s]);
+#endif
     if (program_build(p, c->read, c->read_user)) {
         program_free(p);
         return NULL;

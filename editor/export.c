@@ -1,0 +1,771 @@
+/* export: freezes the project into build/release/frozen.c, proves the minified shaders
+ * draw what the originals draw, builds both players through player/player.mk and
+ * prints the size report. */
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "demo.h"
+#include "diag.h"
+#include "export.h"
+#include "fsio.h"
+#include "image.h"
+#include "minify.h"
+#include "offscreen.h"
+#include "shader.h"
+#include "song.h"
+
+#define MAX_SHADERS 64
+#define CHECKS_PER_SCENE 2
+
+typedef struct ex_shader {
+    char name[128];      /* as the scene passes it: "intro_bg.frag" */
+    char path[PATH_MAX]; /* as program_build reads it */
+    int stage;
+    shader_src src;      /* expanded, prelude first */
+    char *min;           /* minified, prelude stripped */
+    size_t min_len;
+} ex_shader;
+
+typedef struct ex_buf {
+    unsigned char *data;
+    size_t len, cap;
+} ex_buf;
+
+typedef struct exporter {
+    const export_opts *o;
+    char root[PATH_MAX];     /* the project as demo_open names it ("" for ".") */
+    char out[PATH_MAX];
+    project proj;
+    ex_buf params[64];       /* one blob per scene */
+    uint8_t *song;
+    size_t song_size;
+    ex_shader sh[MAX_SHADERS];
+    int nsh;
+    char **piece;            /* the distinct pieces of all shaders (frozen.h) */
+    int npiece;
+    size_t piece_bytes;      /* their text with NULs, and 2 bytes per use */
+    int only;                /* the minified read serves: -2 none, -1 every shader, i just sh[i] */
+    int step, steps;
+} exporter;
+
+static void step(exporter *x, const char *fmt, const char *arg)
+{
+    fprintf(stderr, "[%d/%d] ", ++x->step, x->steps);
+    fprintf(stderr, fmt, arg);
+    fputc('\n', stderr);
+}
+
+static int put(ex_buf *b, const void *p, size_t n)
+{
+    if (b->len + n > b->cap) {
+        size_t cap = (b->cap + n) * 2;
+        unsigned char *d = realloc(b->data, cap);
+        if (!d)
+            return -1;
+        b->data = d;
+        b->cap = cap;
+    }
+    memcpy(b->data + b->len, p, n);
+    b->len += n;
+    return 0;
+}
+
+static int put_u8(ex_buf *b, int v)
+{
+    unsigned char c = (unsigned char)v;
+    return put(b, &c, 1);
+}
+
+/* floats as their bytes: the release evaluates exactly the values the editor parsed */
+static int put_f(ex_buf *b, float f) { return put(b, &f, 4); }
+
+/* the layout engine/frozen.h describes */
+static int freeze_params(exporter *x, ex_buf *b, const param_set *ps, const char *path)
+{
+    if (ps->count > 255) {
+        diag_error(path, 0, "the release holds at most 255 parameters per scene (%d here)", ps->count);
+        return -1;
+    }
+    int err = put_u8(b, ps->count);
+    for (int i = 0; i < ps->count; i++) {
+        const param *p = &ps->items[i];
+        int n = param_components(p->type);
+        if (p->nkeys > 255) {
+            diag_error(path, p->track_line, "the release holds at most 255 keys per track ('%s' has %d)",
+                       p->name, p->nkeys);
+            return -1;
+        }
+        err |= put(b, p->name, strlen(p->name) + 1);
+        err |= put_u8(b, p->type);
+        for (int c = 0; c < n; c++)
+            err |= put_f(b, p->value[c]);
+        err |= put_u8(b, p->nkeys);
+        for (int k = 0; k < p->nkeys; k++) {
+            err |= put_f(b, p->keys[k].time);
+            for (int c = 0; c < n; c++)
+                err |= put_f(b, p->keys[k].value[c]);
+            err |= put_u8(b, p->keys[k].mode);
+        }
+    }
+    (void)x;
+    return err ? -1 : 0;
+}
+
+static void join(char *out, size_t n, const char *root, const char *rel)
+{
+    int k = snprintf(out, n, "%s%s", root, root[0] ? "/" : "");
+    if (k >= 0 && (size_t)k < n)
+        snprintf(out + k, n - (size_t)k, "%s", rel);
+}
+
+static int read_project(exporter *x)
+{
+    char path[PATH_MAX + 64];
+    join(path, sizeof path, x->root, "project.ini");
+    size_t len;
+    char *text = fsio_read(NULL, path, &len);
+    if (!text) {
+        diag_error(path, 0, "cannot read file");
+        return -1;
+    }
+    int errors = project_parse(&x->proj, path, text, len);
+    free(text);
+    if (errors)
+        return -1;
+    if (x->proj.count > (int)(sizeof x->params / sizeof x->params[0])) {
+        diag_error(path, 0, "too many scenes for the export (%d)", x->proj.count);
+        return -1;
+    }
+    for (int i = 0; i < x->proj.count; i++) {
+        char rel[128];
+        snprintf(rel, sizeof rel, "scenes/%s.ini", x->proj.scenes[i].name);
+        join(path, sizeof path, x->root, rel);
+        text = fsio_read(NULL, path, &len);
+        if (!text) {
+            diag_error(path, 0, "cannot read file");
+            return -1;
+        }
+        param_set ps = { 0 };
+        errors = params_parse_ini(&ps, path, text, len);
+        free(text);
+        if (!errors)
+            errors = freeze_params(x, &x->params[i], &ps, path) != 0;
+        params_free(&ps);
+        if (errors)
+            return -1;
+    }
+    if (x->proj.song[0]) {
+        join(path, sizeof path, x->root, x->proj.song);
+        song *s = malloc(sizeof *s);
+        if (!s || song_load_file(s, path)) {
+            free(s);
+            return -1;
+        }
+        x->song_size = song_to_binary(s, NULL, 0);
+        x->song = malloc(x->song_size);
+        if (!x->song || song_to_binary(s, x->song, x->song_size) != x->song_size) {
+            free(s);
+            return -1;
+        }
+        free(s);
+    }
+    return 0;
+}
+
+/* every (stage, file) a program of the demo is built from, in first-use order */
+static int add_shader(exporter *x, int stage, const char *path)
+{
+    char prefix[PATH_MAX + 16];
+    join(prefix, sizeof prefix, x->root, "shaders/");
+    size_t k = strlen(prefix);
+    if (strncmp(path, prefix, k)) {
+        diag_error(path, 0, "the export takes shaders from %s only", prefix);
+        return -1;
+    }
+    for (int i = 0; i < x->nsh; i++) {
+        if (!strcmp(x->sh[i].path, path) && x->sh[i].stage == stage)
+            return 0;
+        if (!strcmp(x->sh[i].path, path)) {
+            diag_error(path, 0, "the export needs one stage per shader file (used as two here)");
+            return -1;
+        }
+    }
+    if (x->nsh == MAX_SHADERS || strlen(path + k) >= sizeof x->sh[0].name) {
+        diag_error(path, 0, "too many shaders or too long a name for the export");
+        return -1;
+    }
+    ex_shader *s = &x->sh[x->nsh++];
+    snprintf(s->name, sizeof s->name, "%s", path + k);
+    snprintf(s->path, sizeof s->path, "%s", path);
+    s->stage = stage;
+    return shader_expand(&s->src, path, program_prelude[stage], fsio_read, NULL);
+}
+
+static int collect_shaders(exporter *x, demo *dm)
+{
+    char path[PATH_MAX + 64];
+    join(path, sizeof path, x->root, "shaders/fullscreen.vert"); /* the fade (engine/demo.c) */
+    int err = add_shader(x, STAGE_VERTEX, path);
+    join(path, sizeof path, x->root, "shaders/fade.frag");
+    err |= add_shader(x, STAGE_FRAGMENT, path);
+    for (int i = 0; i < demo_scene_count(dm); i++) {
+        const scene_ctx *c = demo_scene(dm, i);
+        for (int p = 0; p < c->nprogs; p++)
+            for (int s = 0; s < STAGE_COUNT; s++)
+                if (c->progs[p].path[s][0])
+                    err |= add_shader(x, s, c->progs[p].path[s]);
+    }
+    return err ? -1 : 0;
+}
+
+
+/* Dead-function removal on minified text: every shader carries all of common.glsl and
+ * noise.glsl, most of it unused. The top level is cut into items (a preprocessor
+ * line, a declaration up to its ';', a definition up to its closing '}'); a function
+ * (definition or prototype) is kept only when main reaches it through the calls of
+ * kept items. Identifiers in preprocessor lines and in other top-level items count as
+ * uses. Overloads share their name, so they stay or go together. The render check
+ * that follows proves the result draws the same. */
+typedef struct glsl_item { size_t a, b; char name[64]; int func, keep; } glsl_item;
+
+static int ident_start(int c) { return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+static int ident_char(int c) { return ident_start(c) || (c >= '0' && c <= '9'); }
+
+/* calls fn for each identifier in text[a, b) */
+static void each_ident(const char *t, size_t a, size_t b, void (*fn)(void *, const char *, size_t), void *u)
+{
+    for (size_t i = a; i < b;) {
+        if (ident_start((unsigned char)t[i]) && (i == a || !ident_char((unsigned char)t[i - 1]))) {
+            size_t j = i;
+            while (j < b && ident_char((unsigned char)t[j]))
+                j++;
+            fn(u, t + i, j - i);
+            i = j;
+        } else {
+            i++;
+        }
+    }
+}
+
+typedef struct glsl_mark { glsl_item *it; int n; int changed; } glsl_mark;
+
+static void mark_name(void *user, const char *id, size_t len)
+{
+    glsl_mark *m = user;
+    for (int i = 0; i < m->n; i++)
+        if (m->it[i].func && !m->it[i].keep && strlen(m->it[i].name) == len && !strncmp(m->it[i].name, id, len)) {
+            m->it[i].keep = 1;
+            m->changed = 1;
+        }
+}
+
+static size_t strip_unused_functions(char *t, size_t len)
+{
+    glsl_item it[512];
+    int n = 0;
+    size_t i = 0;
+    while (i < len && n < 512) {
+        while (i < len && (t[i] == '\n' || t[i] == ' '))
+            i++;
+        if (i >= len)
+            break;
+        glsl_item *g = &it[n++];
+        memset(g, 0, sizeof *g);
+        g->a = i;
+        if (t[i] == '#') { /* a preprocessor line */
+            while (i < len && t[i] != '\n')
+                i++;
+            g->b = i;
+            g->keep = 1;
+            continue;
+        }
+        int depth = 0, paren = 0;
+        size_t open = 0, first_paren = 0;
+        for (; i < len; i++) {
+            char c = t[i];
+            if (c == '(' && !paren++ && !depth && !first_paren)
+                first_paren = i;
+            else if (c == ')')
+                paren--;
+            else if (c == '{' && !depth++ && !open)
+                open = i;
+            else if (c == '}' && --depth == 0) {
+                i++;
+                if (i < len && t[i] == ';')
+                    i++;
+                break;
+            } else if (c == ';' && !depth && !paren) {
+                i++;
+                break;
+            }
+        }
+        g->b = i;
+        /* a function: NAME ( right before the first '(' at the top, no '=' before it */
+        if (first_paren && (!open || first_paren < open) && !memchr(t + g->a, '=', first_paren - g->a)) {
+            size_t e = first_paren;
+            while (e > g->a && t[e - 1] == ' ')
+                e--;
+            size_t s0 = e;
+            while (s0 > g->a && ident_char((unsigned char)t[s0 - 1]))
+                s0--;
+            if (e > s0 && e - s0 < sizeof g->name && !(e - s0 == 6 && !strncmp(t + s0, "layout", 6))) {
+                memcpy(g->name, t + s0, e - s0);
+                g->func = 1;
+                g->keep = !strcmp(g->name, "main");
+            }
+        }
+        if (!g->func)
+            g->keep = 1;
+    }
+    if (i < len) /* too many items to reason about: keep everything */
+        return len;
+    glsl_mark m = { it, n, 1 };
+    int *seen = calloc((size_t)n, sizeof *seen);
+    if (!seen)
+        return len;
+    while (m.changed) {
+        m.changed = 0;
+        for (int k = 0; k < n; k++)
+            if (it[k].keep && !seen[k]) {
+                seen[k] = 1;
+                each_ident(t, it[k].a, it[k].b, mark_name, &m);
+            }
+    }
+    free(seen);
+    size_t w = 0;
+    for (int k = 0; k < n; k++) {
+        if (!it[k].keep)
+            continue;
+        memmove(t + w, t + it[k].a, it[k].b - it[k].a);
+        w += it[k].b - it[k].a;
+        if (t[it[k].a] == '#' || (w && t[w - 1] != '\n' && k + 1 < n && t[it[k + 1].a] == '#'))
+            t[w++] = '\n';
+    }
+    t[w] = '\0';
+    return w;
+}
+
+static const minify_stage minify_stage_of[STAGE_COUNT] = { MINIFY_STAGE_VERTEX, MINIFY_STAGE_GEOMETRY,
+                                                           MINIFY_STAGE_FRAGMENT };
+
+/* Locals, functions and varyings are renamed; uniforms and attributes keep their names,
+ * because the C side (scene_u1f, parameter binding, attribute slots) asks for them. */
+static int minify_all(exporter *x, size_t *before, size_t *after)
+{
+    minify_names *map = minify_names_new();
+    int err = !map;
+    for (int i = 0; i < x->nsh && !err; i++)
+        err = minify_names_scan(map, x->sh[i].src.text, x->sh[i].src.len, minify_stage_of[x->sh[i].stage],
+                                MINIFY_VARYING, x->sh[i].path) != 0;
+    if (!err)
+        minify_names_assign(map);
+    *before = *after = 0;
+    for (int i = 0; i < x->nsh && !err; i++) {
+        ex_shader *s = &x->sh[i];
+        minify_opts mo = { .rename_locals = 1, .rename_functions = 1, .rename_varyings = 1,
+                           .strip_line_directives = 1, .stage = minify_stage_of[s->stage], .names = map,
+                           .path = s->path };
+        size_t n = 0;
+        char *m = minify_glsl(s->src.text, s->src.len, &mo, &n);
+        const char *pre = program_prelude[s->stage];
+        size_t k = strlen(pre);
+        if (!m || n < k || strncmp(m, pre, k)) {
+            if (m)
+                diag_error(s->path, 0, "the minified shader does not start with the stage prelude");
+            free(m);
+            err = 1;
+            break;
+        }
+        memmove(m, m + k, n - k + 1);
+        s->min = m;
+        s->min_len = strip_unused_functions(m, n - k);
+        *before += s->src.len;
+        *after += s->min_len + 1;
+    }
+    minify_names_free(map);
+    return err ? -1 : 0;
+}
+
+/* the project's files, with the minified text in place of the shaders x->only selects */
+static char *read_minified(void *user, const char *path, size_t *len)
+{
+    exporter *x = user;
+    for (int i = 0; i < x->nsh; i++)
+        if ((x->only == -1 || x->only == i) && !strcmp(x->sh[i].path, path)) {
+            char *t = malloc(x->sh[i].min_len + 1);
+            if (t) {
+                memcpy(t, x->sh[i].min, x->sh[i].min_len + 1);
+                *len = x->sh[i].min_len;
+            }
+            return t;
+        }
+    return fsio_read(NULL, path, len);
+}
+
+static void write_bytes(FILE *f, const char *name, const uint8_t *p, size_t n)
+{
+    fprintf(f, "static const uint8_t %s[%zu] = {", name, n ? n : 1);
+    for (size_t i = 0; i < n; i++)
+        fprintf(f, "%s%u,", i % 24 ? "" : "\n    ", p[i]);
+    fprintf(f, "%s};\n", n ? "\n" : "0");
+}
+
+static void write_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '\n')
+            fputs("\\n\"\n        \"", f);
+        else if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 32 || c > 126)
+            fprintf(f, "\\%03o", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+/* the piece's index, adding it when new */
+static int piece_of(exporter *x, const char *text, size_t n)
+{
+    for (int i = 0; i < x->npiece; i++)
+        if (strlen(x->piece[i]) == n && !memcmp(x->piece[i], text, n))
+            return i;
+    char **p = realloc(x->piece, sizeof *p * (size_t)(x->npiece + 1));
+    if (!p)
+        return -1;
+    x->piece = p;
+    if (!(p[x->npiece] = malloc(n + 1)))
+        return -1;
+    memcpy(p[x->npiece], text, n);
+    p[x->npiece][n] = 0;
+    x->piece_bytes += n + 1;
+    return x->npiece++;
+}
+
+/* Cuts a shader after each top-level ';', '}' or line end (the text is their
+ * concatenation, whatever the cut), at most 255 pieces. Returns the count, -1 on error. */
+static int cut_pieces(exporter *x, const char *t, int *idx)
+{
+    int n = 0, depth = 0;
+    const char *start = t;
+    for (const char *c = t; *c; c++) {
+        depth += (*c == '{' || *c == '(') - (*c == '}' || *c == ')');
+        int cut = depth == 0 && (*c == ';' || *c == '}' || *c == '\n') && n < 254;
+        if (cut || !c[1]) {
+            if ((idx[n] = piece_of(x, start, (size_t)(c + 1 - start))) < 0)
+                return -1;
+            n++;
+            start = c + 1;
+        }
+    }
+    return n;
+}
+
+static int write_frozen(exporter *x, const char *path)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        diag_error(path, 0, "cannot write");
+        return -1;
+    }
+    fprintf(f, "/* frozen: generated by `hotloop export` from %s; do not edit, export again.\n"
+               " * The layout is engine/frozen.h's. */\n#include \"frozen.h\"\n\n",
+            x->root[0] ? x->root : ".");
+    for (int i = 0; i < x->proj.count; i++) {
+        char name[64];
+        snprintf(name, sizeof name, "params_%d", i);
+        fprintf(f, "/* %s */\n", x->proj.scenes[i].name);
+        write_bytes(f, name, x->params[i].data, x->params[i].len);
+    }
+    fprintf(f, "\nstatic const frozen_scene scenes[] = {\n");
+    for (int i = 0; i < x->proj.count; i++)
+        fprintf(f, "    { \"%s\", %af, params_%d },\n", x->proj.scenes[i].name, (double)x->proj.scenes[i].length, i);
+    fprintf(f, "};\n\n");
+    int cuts[MAX_SHADERS], idx[MAX_SHADERS][256];
+    for (int i = 0; i < x->nsh; i++) {
+        if ((cuts[i] = cut_pieces(x, x->sh[i].min, idx[i])) < 0) {
+            fclose(f);
+            return -1;
+        }
+        x->piece_bytes += 2 * (size_t)cuts[i];
+        fprintf(f, "static const uint16_t pieces_%d[] = {", i);
+        for (int k = 0; k < cuts[i]; k++)
+            fprintf(f, "%s%d,", k % 20 ? "" : "\n    ", idx[i][k]);
+        fprintf(f, "\n};\n");
+    }
+    fprintf(f, "\nstatic const char *const pieces[] = {\n");
+    for (int i = 0; i < x->npiece; i++) {
+        fprintf(f, "    ");
+        write_string(f, x->piece[i]);
+        fprintf(f, ",\n");
+    }
+    fprintf(f, "};\n\nstatic const frozen_shader shaders[] = {\n");
+    for (int i = 0; i < x->nsh; i++)
+        fprintf(f, "    { \"%s\", %d, %d, pieces_%d },\n", x->sh[i].name, x->sh[i].stage, cuts[i], i);
+    fprintf(f, "};\n\n");
+    write_bytes(f, "song", x->song, x->song_size);
+    fprintf(f, "\nconst frozen_demo frozen = {\n    \"");
+    for (const char *c = x->proj.name; *c; c++)
+        if (*c >= 32 && *c < 127 && *c != '"' && *c != '\\')
+            fputc(*c, f);
+    fprintf(f, "\",\n    scenes, %d, %af,\n    shaders, %d, pieces,\n    %s, %zu,\n};\n", x->proj.count,
+            (double)x->proj.fade, x->nsh, x->song ? "song" : "0", x->song_size);
+    if (fclose(f)) {
+        diag_error(path, 0, "cannot write");
+        return -1;
+    }
+    return 0;
+}
+
+typedef struct frames {
+    int w, h, n;
+    float t[64 * CHECKS_PER_SCENE];
+    uint8_t *px;               /* n frames of w * h * 4 */
+} frames;
+
+/* renders the check frames through read (fsio_read or read_minified) */
+static int render_checks(exporter *x, offscreen *off, hl_read_fn read, frames *fr, int first, int count)
+{
+    demo_desc d = { .root = x->root[0] ? x->root : ".", .read = read, .read_user = x, .width = fr->w, .height = fr->h };
+    demo *dm = demo_open(&d);
+    if (!dm)
+        return -1;
+    for (int i = first; i < first + count; i++) {
+        offscreen_bind(off);
+        demo_frame(dm, fr->t[i]);
+        offscreen_read(off, fr->px + (size_t)i * (size_t)fr->w * (size_t)fr->h * 4);
+    }
+    demo_close(dm);
+    return 0;
+}
+
+/* A frame differs when more than 0.1% of its pixels differ by more than 8 levels: the
+ * minifier's literals may round a last bit differently, its renaming may not change a pixel. */
+static int frames_differ(const frames *a, const frames *b, int i, image_diff *d)
+{
+    size_t sz = (size_t)a->w * (size_t)a->h * 4;
+    *d = image_compare(a->px + (size_t)i * sz, b->px + (size_t)i * sz, a->w, a->h, 8);
+    return d->over * 1000 > (long)a->w * a->h;
+}
+
+static int check_minified(exporter *x, demo *dm, offscreen *off)
+{
+    frames orig = { 0 }, mini = { 0 };
+    orig.w = mini.w = x->o->check_size > 0 ? x->o->check_size : 320;
+    orig.h = mini.h = orig.w * 9 / 16;
+    for (int i = 0; i < x->proj.count; i++)
+        for (int k = 0; k < CHECKS_PER_SCENE; k++)
+            orig.t[orig.n++] = x->proj.scenes[i].start + x->proj.scenes[i].length * (k + 1) / (CHECKS_PER_SCENE + 1);
+    mini.n = orig.n;
+    memcpy(mini.t, orig.t, sizeof orig.t);
+    size_t sz = (size_t)orig.w * (size_t)orig.h * 4;
+    orig.px = malloc(sz * (size_t)orig.n);
+    mini.px = malloc(sz * (size_t)orig.n);
+    int rc = -1;
+    if (!orig.px || !mini.px || offscreen_resize(off, orig.w, orig.h))
+        goto done;
+    x->only = -1;
+    if (render_checks(x, off, fsio_read, &orig, 0, orig.n) || render_checks(x, off, read_minified, &mini, 0, mini.n)) {
+        fprintf(stderr, "hotloop: error: a minified shader does not compile or link (named above)\n");
+        goto done;
+    }
+    rc = 0;
+    for (int i = 0; i < orig.n; i++) {
+        image_diff d;
+        if (!frames_differ(&orig, &mini, i, &d))
+            continue;
+        rc = -1;
+        float local;
+        int sc = project_scene_at(&x->proj, orig.t[i], &local);
+        fprintf(stderr, "hotloop: error: at t = %.2f s (scene %s) the minified shaders draw %ld pixels differently "
+                        "(max delta %d)\n", orig.t[i], x->proj.scenes[sc].name, d.over, d.max_delta);
+        /* one shader at a time, to name the guilty */
+        const scene_ctx *c = demo_scene(dm, sc);
+        for (int s = 0; s < x->nsh; s++) {
+            int used = s < 2;
+            for (int p = 0; p < c->nprogs && !used; p++)
+                for (int st = 0; st < STAGE_COUNT; st++)
+                    used |= !strcmp(c->progs[p].path[st], x->sh[s].path);
+            if (!used)
+                continue;
+            x->only = s;
+            image_diff ds;
+            if (render_checks(x, off, read_minified, &mini, i, 1) == 0 && frames_differ(&orig, &mini, i, &ds))
+                diag_error(x->sh[s].path, 0, "minified, it changes %ld pixels at t = %.2f s (max delta %d)", ds.over,
+                           orig.t[i], ds.max_delta);
+        }
+    }
+    if (!rc)
+        fprintf(stderr, "      %d frames at %dx%d: the minified shaders draw the originals' pixels\n", orig.n, orig.w,
+                orig.h);
+done:
+    free(orig.px);
+    free(mini.px);
+    return rc;
+}
+
+static unsigned rd16(const uint8_t *p) { return p[0] | (unsigned)p[1] << 8; }
+static unsigned long rd32(const uint8_t *p) { return rd16(p) | (unsigned long)rd16(p + 2) << 16; }
+
+int export_pe_sizes(const char *path, export_sizes *s)
+{
+    size_t len = 0;
+    uint8_t *f = (uint8_t *)fsio_read(NULL, path, &len);
+    if (!f)
+        return -1;
+    int rc = -1;
+    if (len > 0x40 && f[0] == 'M' && f[1] == 'Z') {
+        unsigned long pe = rd32(f + 0x3c);
+        if (pe + 24 <= len && !memcmp(f + pe, "PE\0\0", 4)) {
+            unsigned nsec = rd16(f + pe + 6), opt = rd16(f + pe + 20);
+            size_t sec = pe + 24 + opt;
+            s->total = (long)len;
+            s->code = 0;
+            for (unsigned i = 0; i < nsec && sec + 40 * (i + 1) <= len; i++)
+                if (!memcmp(f + sec + 40 * i, ".text", 6))
+                    s->code = (long)rd32(f + sec + 40 * i + 16);
+            rc = 0;
+        }
+    }
+    free(f);
+    return rc;
+}
+
+static void report_line(FILE *f, const char *what, long n, long total, const char *note)
+{
+    fprintf(f, "  %-18s %7ld  %5.1f%%  %s\n", what, n, total ? 100.0 * (double)n / (double)total : 0.0, note);
+}
+
+static int size_report(exporter *x, size_t shaders_before)
+{
+    char path[PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/demo.exe", x->out);
+    export_sizes s = { 0 };
+    if (export_pe_sizes(path, &s)) {
+        diag_error(path, 0, "cannot read the built release");
+        return -1;
+    }
+    s.shaders = (long)x->piece_bytes;
+    s.song = (long)x->song_size;
+    for (int i = 0; i < x->proj.count; i++)
+        s.tracks += (long)x->params[i].len;
+    s.other = s.total - s.code - s.shaders - s.song - s.tracks;
+    char note[128];
+    snprintf(path, sizeof path, "%s/size.txt", x->out);
+    FILE *files[2] = { stdout, fopen(path, "w") };
+    for (int k = 0; k < 2; k++) {
+        FILE *f = files[k];
+        if (!f)
+            continue;
+        fprintf(f, "demo.exe: %ld bytes (%.1f KiB) of a %d KiB budget; target %d KiB, ambition %d KiB\n", s.total,
+                (double)s.total / 1024.0, EXPORT_BUDGET / 1024, EXPORT_TARGET / 1024, EXPORT_AMBITION / 1024);
+        report_line(f, "code (.text)", s.code, s.total, "engine, scenes, synth, player");
+        snprintf(note, sizeof note, "%d stages in %d distinct pieces, from %zu bytes expanded", x->nsh, x->npiece,
+                 shaders_before);
+        report_line(f, "shaders", s.shaders, s.total, note);
+        report_line(f, "song", s.song, s.total, "song_to_binary");
+        report_line(f, "params and tracks", s.tracks, s.total, "names kept for scene_param and uniforms");
+        report_line(f, "other", s.other, s.total, "PE headers, imports, engine tables, padding");
+    }
+    if (files[1])
+        fclose(files[1]);
+    if (s.total > EXPORT_BUDGET) {
+        fprintf(stderr, "%s/demo.exe: error: %ld bytes is over the %d KiB budget\n", x->out, s.total,
+                EXPORT_BUDGET / 1024);
+        return -1;
+    }
+    if (s.total > EXPORT_TARGET)
+        fprintf(stderr, "%s/demo.exe: warning: %ld bytes is over the %d KiB target\n", x->out, s.total,
+                EXPORT_TARGET / 1024);
+    return 0;
+}
+
+static int build_players(exporter *x)
+{
+    if (strchr(x->out, '\'') || strchr(x->o->src_root, '\'')) {
+        fprintf(stderr, "hotloop: error: the export paths may not contain a quote\n");
+        return -1;
+    }
+    char cmd[3 * PATH_MAX];
+    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' >&2", x->o->src_root, x->out);
+    if (system(cmd) != 0) {
+        fprintf(stderr, "hotloop: error: building the players failed (above)\n");
+        return -1;
+    }
+    return 0;
+}
+
+int export_run(const export_opts *o)
+{
+    exporter *x = calloc(1, sizeof *x);
+    if (!x)
+        return 1;
+    x->o = o;
+    x->steps = 6;
+    snprintf(x->root, sizeof x->root, "%s", strcmp(o->project, ".") ? o->project : "");
+    int rc = 1;
+    demo *dm = NULL;
+    offscreen *off = NULL;
+    char out[PATH_MAX];
+    if (o->out)
+        snprintf(out, sizeof out, "%s", o->out);
+    else
+        snprintf(out, sizeof out, "%s/build/release", o->src_root);
+    /* make runs in the source tree: the output path must not depend on the current directory */
+    char cwd[PATH_MAX];
+    if (fsio_mkdir_p(out) || (out[0] != '/' && !getcwd(cwd, sizeof cwd))) {
+        fprintf(stderr, "%s: error: cannot create directory\n", out);
+        goto done;
+    }
+    if (out[0] == '/')
+        snprintf(x->out, sizeof x->out, "%s", out);
+    else
+        join(x->out, sizeof x->out, cwd, out);
+
+    step(x, "reading %s: project, parameters and tracks, song", o->project);
+    if (read_project(x))
+        goto done;
+    step(x, "opening the demo to find its shaders%s", "");
+    off = offscreen_create(320, 180, 0);
+    demo_desc d = { .root = o->project, .read = fsio_read, .width = 320, .height = 180 };
+    if (!off || !(dm = demo_open(&d)) || collect_shaders(x, dm))
+        goto done;
+    size_t before, after;
+    step(x, "minifying the shaders%s", "");
+    if (minify_all(x, &before, &after))
+        goto done;
+    fprintf(stderr, "      %d stages: %zu bytes expanded, %zu minified\n", x->nsh, before, after);
+    char path[PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/frozen.c", x->out);
+    step(x, "writing %s", path);
+    if (write_frozen(x, path))
+        goto done;
+    step(x, "checking the minified shaders against the originals%s", "");
+    if (check_minified(x, dm, off))
+        goto done;
+    step(x, "building demo.exe (i686-w64-mingw32) and demo (Linux) in %s", x->out);
+    if (build_players(x))
+        goto done;
+    rc = size_report(x, before) ? 1 : 0;
+done:
+    demo_close(dm);
+    offscreen_destroy(off);
+    project_free(&x->proj);
+    for (int i = 0; i < 64; i++)
+        free(x->params[i].data);
+    for (int i = 0; i < x->nsh; i++) {
+        shader_src_free(&x->sh[i].src);
+        free(x->sh[i].min);
+    }
+    for (int i = 0; i < x->npiece; i++)
+        free(x->piece[i]);
+    free(x->piece);
+    free(x->song);
+    free(x);
+    return rc;
+}

@@ -1,0 +1,46 @@
+/* frozen: a demo baked into the release. `hotloop export` generates the one instance,
+ * `frozen` (build/release/frozen.c); the player's demo_open reads it instead of files,
+ * so the release holds no parser, no file I/O and no paths. */
+#ifndef HL_FROZEN_H
+#define HL_FROZEN_H
+
+#include <stdint.h>
+
+/* A scene's parameters as bytes (floats are the editor's own bit patterns, so every
+ * value is exact):
+ *   u8 count, then per parameter: name, NUL; u8 type (param_type); float value[n];
+ *   u8 nkeys, then per key: float time; float value[n]; u8 mode (interp)
+ * where n = param_components(type), floats little-endian, unaligned. */
+typedef struct frozen_scene {
+    const char *name;            /* the scene_def of that name */
+    float length;                /* seconds */
+    const uint8_t *params;
+} frozen_scene;
+
+/* A shader stage, include-expanded and minified, without the stage prelude (program.c
+ * supplies it); found by the file name the scene passes to scene_program. Its text is
+ * the concatenation of pieces: top-level declarations that repeat across shaders (the
+ * uniforms of common.glsl, shared helpers) are stored once and handed to
+ * glShaderSource as separate strings. */
+typedef struct frozen_shader {
+    const char *name;            /* "intro_bg.frag" */
+    uint8_t stage;               /* prog_stage */
+    uint8_t npieces;
+    const uint16_t *pieces;      /* indices into frozen_demo.pieces */
+} frozen_shader;
+
+typedef struct frozen_demo {
+    const char *name;            /* the project's, for the window title */
+    const frozen_scene *scenes;
+    int nscenes;
+    float fade;                  /* seconds of fade to black at scene boundaries */
+    const frozen_shader *shaders;
+    int nshaders;
+    const char *const *pieces;
+    const uint8_t *song;         /* song_to_binary's form; NULL for a silent demo */
+    int song_size;
+} frozen_demo;
+
+extern const frozen_demo frozen;
+
+#endif
