@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "demo.h"
 #include "diag.h"
 #include "controls.h"
@@ -187,9 +188,15 @@ static const uint8_t *session_frame(session *s, double t)
     return s->pixels;
 }
 
+/* a bar redrawn in place on a terminal; a line per tenth when stderr is a file or a pipe */
 static void progress(int done, int total)
 {
     int width = 40, fill = total ? done * width / total : width;
+    if (!isatty(2)) {
+        if (done == total || (total >= 10 && done % (total / 10) == 0))
+            fprintf(stderr, "%d/%d\n", done, total);
+        return;
+    }
     fprintf(stderr, "\r[%.*s%*s] %d/%d", fill, "########################################", width - fill, "", done, total);
     if (done == total)
         fputc('\n', stderr);
