@@ -8,27 +8,7 @@ set -euo pipefail
 # build and run the same player as demo64.exe where it does not (ia32_emulation=off)
 packages=(wine wine32:i386 libgl1:i386 libgl1-mesa-dri:i386 libglx-mesa0:i386 wine64 gcc-mingw-w64-x86-64)
 
-missing=()
-for p in "${packages[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -eq 0 ]; then
-    exit 0
-fi
-
-if [ "$(id -u)" -eq 0 ]; then
-    sudo=()
-elif command -v sudo >/dev/null; then
-    sudo=(sudo)
-else
-    echo "deps-wine: need root or sudo to install: ${missing[*]}" >&2
-    exit 1
-fi
-echo "deps-wine: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-if ! dpkg --print-foreign-architectures | grep -qx i386; then
-    "${sudo[@]}" dpkg --add-architecture i386
-fi
-"${sudo[@]}" apt-get update -qq
-"${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "deps-wine: done"
+. "$(dirname "$0")/install.sh"
+# wine32 needs the i386 architecture first
+PRE_INSTALL='dpkg --print-foreign-architectures | grep -qx i386 || dpkg --add-architecture i386' \
+    install_missing deps-wine "${packages[@]}"

@@ -39,17 +39,8 @@ if [ ${#missing[@]} -ne 0 ]; then
     bad "window test: missing ${missing[*]} (apt-get install xvfb x11-apps xdotool)"
     finish
 fi
-n=110
-while [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ]; do n=$((n + 1)); done
-export DISPLAY=":$n"
-unset WAYLAND_DISPLAY
-Xvfb "$DISPLAY" -screen 0 1024x768x24 -nolisten tcp -noreset >"$tmp/xvfb.log" 2>&1 &
-xvfb_pid=$!
-for _ in $(seq 50); do xwd -root -silent >/dev/null 2>&1 && break; sleep 0.1; done
-if ! xwd -root -silent >/dev/null 2>&1; then
-    bad "Xvfb $DISPLAY did not start" "$(cat "$tmp/xvfb.log")"
-    finish
-fi
+. tests/lib/xvfb.sh
+start_xvfb "$tmp/xvfb.log" 110 || { bad "Xvfb did not start" "$(cat "$tmp/xvfb.log")"; finish; }
 
 # value of NAME in FILE's [params] (the first word after '=' that is a number)
 value() { awk -v n="$2" '$1 == n && $2 == "=" { for (i = 3; i <= NF; i++) if ($i ~ /^-?[0-9.]+$/) { print $i; exit } }' "$1"; }

@@ -41,17 +41,8 @@ if [ ${#missing[@]} -ne 0 ]; then
 fi
 
 # a free display number
-n=90
-while [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ]; do n=$((n + 1)); done
-export DISPLAY=":$n"
-unset WAYLAND_DISPLAY
-Xvfb "$DISPLAY" -screen 0 1024x768x24 -nolisten tcp -noreset >"$tmp/xvfb.log" 2>&1 &
-xvfb_pid=$!
-for _ in $(seq 50); do xwd -root -silent >/dev/null 2>&1 && break; sleep 0.1; done
-if ! xwd -root -silent >/dev/null 2>&1; then
-    bad "Xvfb $DISPLAY did not start" "$(cat "$tmp/xvfb.log")"
-    finish
-fi
+. tests/lib/xvfb.sh
+start_xvfb "$tmp/xvfb.log" 90 || { bad "Xvfb did not start" "$(cat "$tmp/xvfb.log")"; finish; }
 
 mkdir -p "$tmp/p"
 cp -r project.ini scenes shaders "$tmp/p/"
