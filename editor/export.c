@@ -2,17 +2,22 @@
  * draw what the originals draw, builds both players through player/player.mk and
  * prints the size report. */
 #include <limits.h>
+#include <dirent.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <sys/stat.h>
 #include "demo.h"
 #include "diag.h"
 #include "export.h"
 #include "fsio.h"
 #include "image.h"
 #include "minify.h"
+#include "names.h"
 #include "offscreen.h"
+#include "pack.h"
 #include "shader.h"
 #include "song.h"
 
@@ -26,6 +31,8 @@ typedef struct ex_shader {
     shader_src src;      /* expanded, prelude first */
     char *min;           /* minified, prelude stripped */
     size_t min_len;
+    uint16_t index[256]; /* its pieces (frozen.h) */
+    int cuts;
 } ex_shader;
 
 typedef struct ex_buf {
@@ -38,7 +45,11 @@ typedef struct exporter {
     char root[PATH_MAX];     /* the project as demo_open names it ("" for ".") */
     char out[PATH_MAX];
     project proj;
-    ex_buf params[64];       /* one blob per scene */
+    param_set ps[64];        /* each scene's parameters */
+    ex_buf params[64];       /* and frozen, one blob per scene */
+    minify_names *names;     /* the demo-wide renames of uniforms, attributes and varyings */
+    char **pnames;           /* every parameter name that is not a renamed uniform: "#index" in the release */
+    int npnames;
     uint8_t *song;
     size_t song_size;
     ex_shader sh[MAX_SHADERS];
@@ -81,6 +92,23 @@ static int put_u8(ex_buf *b, int v)
 /* floats as their bytes: the release evaluates exactly the values the editor parsed */
 static int put_f(ex_buf *b, float f) { return put(b, &f, 4); }
 
+/* The release's name for a uniform, attribute or parameter: the minifier's short name for
+ * what the shaders declare, "#k" for a parameter no shader has (never a GLSL name, so it
+ * binds to nothing, as in the editor), else the name itself. */
+static const char *short_name(exporter *x, const char *name)
+{
+    static char buf[16];
+    const char *s = x->names ? minify_names_get(x->names, name) : NULL;
+    if (s)
+        return s;
+    for (int i = 0; i < x->npnames; i++)
+        if (!strcmp(x->pnames[i], name)) {
+            snprintf(buf, sizeof buf, "#%d", i);
+            return buf;
+        }
+    return name;
+}
+
 /* the layout engine/frozen.h describes */
 static int freeze_params(exporter *x, ex_buf *b, const param_set *ps, const char *path)
 {
@@ -97,7 +125,8 @@ static int freeze_params(exporter *x, ex_buf *b, const param_set *ps, const char
                        p->name, p->nkeys);
             return -1;
         }
-        err |= put(b, p->name, strlen(p->name) + 1);
+        const char *name = short_name(x, p->name);
+        err |= put(b, name, strlen(name) + 1);
         err |= put_u8(b, p->type);
         for (int c = 0; c < n; c++)
             err |= put_f(b, p->value[c]);
@@ -109,7 +138,6 @@ static int freeze_params(exporter *x, ex_buf *b, const param_set *ps, const char
             err |= put_u8(b, p->keys[k].mode);
         }
     }
-    (void)x;
     return err ? -1 : 0;
 }
 
@@ -147,12 +175,8 @@ static int read_project(exporter *x)
             diag_error(path, 0, "cannot read file");
             return -1;
         }
-        param_set ps = { 0 };
-        errors = params_parse_ini(&ps, path, text, len);
+        errors = params_parse_ini(&x->ps[i], path, text, len);
         free(text);
-        if (!errors)
-            errors = freeze_params(x, &x->params[i], &ps, path) != 0;
-        params_free(&ps);
         if (errors)
             return -1;
     }
@@ -221,13 +245,14 @@ static int collect_shaders(exporter *x, demo *dm)
 }
 
 
-/* Dead-function removal on minified text: every shader carries all of common.glsl and
+/* Dead-code removal on minified text: every shader carries all of common.glsl and
  * noise.glsl, most of it unused. The top level is cut into items (a preprocessor
  * line, a declaration up to its ';', a definition up to its closing '}'); a function
- * (definition or prototype) is kept only when main reaches it through the calls of
+ * (definition or prototype) or a uniform is kept only when main reaches it through
  * kept items. Identifiers in preprocessor lines and in other top-level items count as
  * uses. Overloads share their name, so they stay or go together. The render check
  * that follows proves the result draws the same. */
+/* a top-level item of a minified shader; func: one that may go (a function, a uniform) */
 typedef struct glsl_item { size_t a, b; char name[64]; int func, keep; } glsl_item;
 
 static int ident_start(int c) { return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
@@ -261,7 +286,7 @@ static void mark_name(void *user, const char *id, size_t len)
         }
 }
 
-static size_t strip_unused_functions(char *t, size_t len)
+static size_t strip_unused(char *t, size_t len)
 {
     glsl_item it[512];
     int n = 0;
@@ -316,6 +341,23 @@ static size_t strip_unused_functions(char *t, size_t len)
                 g->keep = !strcmp(g->name, "main");
             }
         }
+        /* a uniform with one name (`uniform T NAME;` or `NAME[N];`) goes where nothing uses it */
+        if (!g->func && g->b - g->a > 8 && !strncmp(t + g->a, "uniform ", 8) && t[g->b - 1] == ';' &&
+            !memchr(t + g->a, '{', g->b - g->a) && !memchr(t + g->a, ',', g->b - g->a) &&
+            !memchr(t + g->a, '=', g->b - g->a)) {
+            size_t e = g->b - 1;
+            if (t[e - 1] == ']')
+                while (e > g->a && t[e - 1] != '[')
+                    e--;
+            e -= e > g->a && t[e - 1] == '[';
+            size_t s0 = e;
+            while (s0 > g->a && ident_char((unsigned char)t[s0 - 1]))
+                s0--;
+            if (e > s0 && e - s0 < sizeof g->name) {
+                memcpy(g->name, t + s0, e - s0);
+                g->func = 1;
+            }
+        }
         if (!g->func)
             g->keep = 1;
     }
@@ -350,21 +392,21 @@ static size_t strip_unused_functions(char *t, size_t len)
 static const minify_stage minify_stage_of[STAGE_COUNT] = { MINIFY_STAGE_VERTEX, MINIFY_STAGE_GEOMETRY,
                                                            MINIFY_STAGE_FRAGMENT };
 
-/* Locals, functions and varyings are renamed; uniforms and attributes keep their names,
- * because the C side (scene_u1f, parameter binding, attribute slots) asks for them. */
+/* Everything is renamed: locals, functions, and through one demo-wide map (x->names)
+ * uniforms, attributes and varyings; the C side follows through frozen_names.h (engine/names.h). */
 static int minify_all(exporter *x, size_t *before, size_t *after)
 {
-    minify_names *map = minify_names_new();
+    minify_names *map = x->names = minify_names_new();
     int err = !map;
     for (int i = 0; i < x->nsh && !err; i++)
         err = minify_names_scan(map, x->sh[i].src.text, x->sh[i].src.len, minify_stage_of[x->sh[i].stage],
-                                MINIFY_VARYING, x->sh[i].path) != 0;
+                                MINIFY_ALL, x->sh[i].path) != 0;
     if (!err)
         minify_names_assign(map);
     *before = *after = 0;
     for (int i = 0; i < x->nsh && !err; i++) {
         ex_shader *s = &x->sh[i];
-        minify_opts mo = { .rename_locals = 1, .rename_functions = 1, .rename_varyings = 1,
+        minify_opts mo = { .rename_locals = 1, .rename_functions = 1, .rename_uniforms = 1, .rename_varyings = 1,
                            .strip_line_directives = 1, .stage = minify_stage_of[s->stage], .names = map,
                            .path = s->path };
         size_t n = 0;
@@ -380,12 +422,149 @@ static int minify_all(exporter *x, size_t *before, size_t *after)
         }
         memmove(m, m + k, n - k + 1);
         s->min = m;
-        s->min_len = strip_unused_functions(m, n - k);
+        s->min_len = strip_unused(m, n - k);
         *before += s->src.len;
         *after += s->min_len + 1;
     }
-    minify_names_free(map);
     return err ? -1 : 0;
+}
+
+static int add_pname(exporter *x, const char *name)
+{
+    if (minify_names_get(x->names, name))
+        return 0;
+    for (int i = 0; i < x->npnames; i++)
+        if (!strcmp(x->pnames[i], name))
+            return 0;
+    char **p = realloc(x->pnames, sizeof *p * (size_t)(x->npnames + 1));
+    if (!p || !(p[x->npnames] = strdup(name)))
+        return -1;
+    x->pnames = p;
+    x->npnames++;
+    return 0;
+}
+
+typedef struct name_list {
+    char **v;
+    int n, oom;
+} name_list;
+
+static void list_add(name_list *l, const char *name, size_t len)
+{
+    for (int i = 0; i < l->n; i++)
+        if (strlen(l->v[i]) == len && !strncmp(l->v[i], name, len))
+            return;
+    char **v = realloc(l->v, sizeof *v * (size_t)(l->n + 1));
+    if (!v || !(v[l->n] = strndup(name, len))) {
+        l->v = v ? v : l->v;
+        l->oom = 1;
+        return;
+    }
+    l->v = v;
+    l->n++;
+}
+
+/* the names C code passes to HL_NAME in the player's sources under dir */
+static void scan_hl_names(exporter *x, const char *dir, name_list *l)
+{
+    char base[PATH_MAX + 16], path[PATH_MAX + 300];
+    snprintf(base, sizeof base, "%s/%s", x->o->src_root, dir);
+    DIR *d = opendir(base);
+    for (struct dirent *de; d && (de = readdir(d));) {
+        size_t n = strlen(de->d_name), len;
+        if (n < 3 || de->d_name[n - 2] != '.' || (de->d_name[n - 1] != 'c' && de->d_name[n - 1] != 'h'))
+            continue;
+        snprintf(path, sizeof path, "%s/%s", base, de->d_name);
+        char *t = fsio_read(NULL, path, &len);
+        for (char *c = t; c && (c = strstr(c, "HL_NAME(")); c++) {
+            c += 8;
+            size_t k = 0;
+            while (ident_char((unsigned char)c[k]))
+                k++;
+            if (k && c[k] == ')' && ident_start((unsigned char)c[0]))
+                list_add(l, c, k);
+        }
+        free(t);
+    }
+    if (d)
+        closedir(d);
+}
+
+/* frozen_names.h: HLN_<name> for every name the player's C code may pass to HL_NAME: the map's,
+ * the parameters', the standard uniforms and attributes, and what the sources name. The
+ * file is rewritten only when it changes, so the players recompile only then. */
+static int write_names(exporter *x, const char *path)
+{
+    static const char *const std[] = {
+#define HL_STR(s) #s,
+#define HL_U_STR(e, s) #s,
+        HL_STD_UNIFORMS(HL_U_STR) HL_ATTRIBUTES(HL_STR)
+#undef HL_U_STR
+#undef HL_STR
+    };
+    name_list l = { 0 };
+    for (size_t i = 0; i < sizeof std / sizeof std[0]; i++)
+        list_add(&l, std[i], strlen(std[i]));
+    const char *name, *sh;
+    for (int i = 0; minify_names_entry(x->names, i, &name, &sh); i++)
+        list_add(&l, name, strlen(name));
+    for (int i = 0; i < x->npnames; i++)
+        list_add(&l, x->pnames[i], strlen(x->pnames[i]));
+    scan_hl_names(x, "engine", &l);
+    scan_hl_names(x, "scenes", &l);
+    scan_hl_names(x, "player", &l);
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (f) {
+        fprintf(f, "/* frozen_names: generated by `hotloop export`: the release's names for HL_NAME (engine/names.h) */\n");
+        for (int i = 0; i < l.n; i++)
+            fprintf(f, "#define HLN_%s \"%s\"\n", l.v[i], short_name(x, l.v[i]));
+    }
+    for (int i = 0; i < l.n; i++)
+        free(l.v[i]);
+    free(l.v);
+    if (!f || fclose(f) || l.oom) {
+        free(text);
+        return -1;
+    }
+    size_t old_len = 0;
+    char *old = fsio_read(NULL, path, &old_len);
+    int rc = 0;
+    if (!old || old_len != len || memcmp(old, text, len)) {
+        FILE *o = fopen(path, "w");
+        rc = !o || fwrite(text, 1, len, o) != len;
+        rc |= o && fclose(o);
+        if (rc)
+            diag_error(path, 0, "cannot write");
+    }
+    free(old);
+    free(text);
+    return rc ? -1 : 0;
+}
+
+/* parameters with the release's names, and frozen_names.h for the C side */
+static int freeze_names(exporter *x)
+{
+    for (int i = 0; i < x->proj.count; i++)
+        for (int k = 0; k < x->ps[i].count; k++)
+            if (add_pname(x, x->ps[i].items[k].name))
+                return -1;
+    for (int i = 0; i < x->proj.count; i++) {
+        char rel[128], path[PATH_MAX + 64];
+        snprintf(rel, sizeof rel, "scenes/%s.ini", x->proj.scenes[i].name);
+        join(path, sizeof path, x->root, rel);
+        if (freeze_params(x, &x->params[i], &x->ps[i], path))
+            return -1;
+    }
+    char path[PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/frozen_names.h", x->out);
+    return write_names(x, path);
+}
+
+static const char *map_name(void *user, const char *name)
+{
+    return minify_names_get(((exporter *)user)->names, name);
 }
 
 /* the project's files, with the minified text in place of the shaders x->only selects */
@@ -493,6 +672,9 @@ static int write_frozen(exporter *x, const char *path)
             return -1;
         }
         x->piece_bytes += 2 * (size_t)cuts[i];
+        for (int k = 0; k < cuts[i]; k++) /* as the player's image holds them, for the size report */
+            x->sh[i].index[k] = (uint16_t)idx[i][k];
+        x->sh[i].cuts = cuts[i];
         fprintf(f, "static const uint16_t pieces_%d[] = {", i);
         for (int k = 0; k < cuts[i]; k++)
             fprintf(f, "%s%d,", k % 20 ? "" : "\n    ", idx[i][k]);
@@ -570,7 +752,8 @@ static int check_minified(exporter *x, demo *dm, offscreen *off)
     if (!orig.px || !mini.px || offscreen_resize(off, orig.w, orig.h))
         goto done;
     x->only = -1;
-    if (render_checks(x, off, fsio_read, &orig, 0, orig.n) || render_checks(x, off, read_minified, &mini, 0, mini.n)) {
+    if (render_checks(x, off, fsio_read, &orig, 0, orig.n) ||
+        (hl_name_map(map_name, x), render_checks(x, off, read_minified, &mini, 0, mini.n))) {
         fprintf(stderr, "hotloop: error: a minified shader does not compile or link (named above)\n");
         goto done;
     }
@@ -604,41 +787,94 @@ static int check_minified(exporter *x, demo *dm, offscreen *off)
         fprintf(stderr, "      %d frames at %dx%d: the minified shaders draw the originals' pixels\n", orig.n, orig.w,
                 orig.h);
 done:
+    hl_name_map(NULL, NULL);
     free(orig.px);
     free(mini.px);
     return rc;
 }
 
-static unsigned rd16(const uint8_t *p) { return p[0] | (unsigned)p[1] << 8; }
-static unsigned long rd32(const uint8_t *p) { return rd16(p) | (unsigned long)rd16(p + 2) << 16; }
-
-int export_pe_sizes(const char *path, export_sizes *s)
+/* the packed cost of the first unclaimed copy of p[0..n) in the image, claiming it */
+static double claim(const pack_image *im, uint8_t *taken, const float *cost, const void *p, size_t n)
 {
-    size_t len = 0;
-    uint8_t *f = (uint8_t *)fsio_read(NULL, path, &len);
-    if (!f)
-        return -1;
-    int rc = -1;
-    if (len > 0x40 && f[0] == 'M' && f[1] == 'Z') {
-        unsigned long pe = rd32(f + 0x3c);
-        if (pe + 24 <= len && !memcmp(f + pe, "PE\0\0", 4)) {
-            unsigned nsec = rd16(f + pe + 6), opt = rd16(f + pe + 20);
-            size_t sec = pe + 24 + opt;
-            s->total = (long)len;
-            s->code = 0;
-            for (unsigned i = 0; i < nsec && sec + 40 * (i + 1) <= len; i++)
-                if (!memcmp(f + sec + 40 * i, ".text", 6))
-                    s->code = (long)rd32(f + sec + 40 * i + 16);
-            rc = 0;
+    if (!n || n > im->size)
+        return 0;
+    for (size_t i = 0; i + n <= im->size; i++)
+        if (!taken[i] && !memcmp(im->img + i, p, n) && !memchr(taken + i, 1, n)) {
+            double bits = 0;
+            for (size_t k = 0; k < n; k++)
+                bits += cost[k + i];
+            memset(taken + i, 1, n);
+            return bits / 8;
         }
+    return 0;
+}
+
+static int by_length(const void *a, const void *b)
+{
+    size_t la = strlen(*(char *const *)a), lb = strlen(*(char *const *)b);
+    return (la < lb) - (la > lb);
+}
+
+/* Packs demo.raw.exe again (as `hotloop pack` did for the build: the same bytes) to see
+ * what each part of it costs packed: the frozen data is found in the image by content. */
+static int measure(exporter *x, export_sizes *s)
+{
+    char path[PATH_MAX + 16], err[160];
+    size_t len = 0, n = 0;
+    snprintf(path, sizeof path, "%s/demo.raw.exe", x->out);
+    uint8_t *f = (uint8_t *)fsio_read(NULL, path, &len), *out = NULL, *taken = NULL;
+    pack_image im = { 0 };
+    float *cost = NULL;
+    char **by_len = NULL;
+    int rc = -1;
+    if (!f || pack_load_pe(f, len, &im, err, sizeof err)) {
+        diag_error(path, 0, f ? err : "cannot read the built player");
+        goto done;
     }
-    free(f);
+    s->linked = (long)len;
+    pack_filter_calls(im.img + (im.text - im.first), im.text + im.text_size <= im.first + im.size ? im.text_size : 0);
+    if (!(cost = malloc(im.size * sizeof *cost + 1)) || !(taken = calloc(1, im.size + 1)) ||
+        !(by_len = malloc(sizeof *by_len * (size_t)(x->npiece + 1))) ||
+        pack_compress(im.img, im.size, &out, &n, cost))
+        goto done;
+    double bits = 0;
+    for (size_t i = im.text - im.first; i < im.text - im.first + im.text_size && i < im.size; i++)
+        bits += cost[i];
+    memset(taken + (im.text - im.first), 1, im.text_size < im.size ? im.text_size : im.size);
+    s->packed[EXPORT_CODE] = lround(bits / 8);
+    s->raw[EXPORT_CODE] = im.text_size;
+    /* longest pieces first, so a short one is not found inside a longer one */
+    memcpy(by_len, x->piece, sizeof *by_len * (size_t)x->npiece);
+    qsort(by_len, (size_t)x->npiece, sizeof *by_len, by_length);
+    double sh = 0, tr = 0;
+    for (int i = 0; i < x->npiece; i++)
+        sh += claim(&im, taken, cost, by_len[i], strlen(by_len[i]) + 1);
+    for (int i = 0; i < x->nsh; i++)
+        sh += claim(&im, taken, cost, x->sh[i].index, 2 * (size_t)x->sh[i].cuts);
+    for (int i = 0; i < x->proj.count; i++) {
+        tr += claim(&im, taken, cost, x->params[i].data, x->params[i].len);
+        s->raw[EXPORT_TRACKS] += (long)x->params[i].len;
+    }
+    s->packed[EXPORT_SHADERS] = lround(sh);
+    s->packed[EXPORT_TRACKS] = lround(tr);
+    s->packed[EXPORT_SONG] = lround(claim(&im, taken, cost, x->song, x->song_size));
+    s->raw[EXPORT_SHADERS] = (long)x->piece_bytes;
+    s->raw[EXPORT_SONG] = (long)x->song_size;
+    s->raw[EXPORT_OTHER] = s->linked - s->raw[EXPORT_CODE] - s->raw[EXPORT_SHADERS] - s->raw[EXPORT_SONG] -
+                           s->raw[EXPORT_TRACKS];
+    s->packed[EXPORT_OTHER] = (long)n - s->packed[EXPORT_CODE] - s->packed[EXPORT_SHADERS] -
+                              s->packed[EXPORT_SONG] - s->packed[EXPORT_TRACKS];
+    s->stub = s->total - (long)n;
+    rc = 0;
+done:
+    free(f), free(out), free(taken), free(cost), free(by_len), free(im.img);
     return rc;
 }
 
-static void report_line(FILE *f, const char *what, long n, long total, const char *note)
+static void report_line(FILE *f, const char *what, long raw, long packed, long total, const char *note)
 {
-    fprintf(f, "  %-18s %7ld  %5.1f%%  %s\n", what, n, total ? 100.0 * (double)n / (double)total : 0.0, note);
+    fprintf(f, "  %-18s %7ld %7ld  %5.1f%%  %s\n", what, raw, packed, total ? 100.0 * (double)packed / (double)total : 0.0,
+            note);
 }
 
 static int size_report(exporter *x, size_t shaders_before)
@@ -646,15 +882,11 @@ static int size_report(exporter *x, size_t shaders_before)
     char path[PATH_MAX + 16];
     snprintf(path, sizeof path, "%s/demo.exe", x->out);
     export_sizes s = { 0 };
-    if (export_pe_sizes(path, &s)) {
+    struct stat st;
+    if (stat(path, &st) || (s.total = (long)st.st_size, measure(x, &s))) {
         diag_error(path, 0, "cannot read the built release");
         return -1;
     }
-    s.shaders = (long)x->piece_bytes;
-    s.song = (long)x->song_size;
-    for (int i = 0; i < x->proj.count; i++)
-        s.tracks += (long)x->params[i].len;
-    s.other = s.total - s.code - s.shaders - s.song - s.tracks;
     char note[128];
     snprintf(path, sizeof path, "%s/size.txt", x->out);
     FILE *files[2] = { stdout, fopen(path, "w") };
@@ -664,13 +896,19 @@ static int size_report(exporter *x, size_t shaders_before)
             continue;
         fprintf(f, "demo.exe: %ld bytes (%.1f KiB) of a %d KiB budget; target %d KiB, ambition %d KiB\n", s.total,
                 (double)s.total / 1024.0, EXPORT_BUDGET / 1024, EXPORT_TARGET / 1024, EXPORT_AMBITION / 1024);
-        report_line(f, "code (.text)", s.code, s.total, "engine, scenes, synth, player");
+        fprintf(f, "  %-18s %7s %7s  %6s\n", "part", "linked", "packed", "share");
+        report_line(f, "code (.text)", s.raw[EXPORT_CODE], s.packed[EXPORT_CODE], s.total,
+                    "engine, scenes, synth, player");
         snprintf(note, sizeof note, "%d stages in %d distinct pieces, from %zu bytes expanded", x->nsh, x->npiece,
                  shaders_before);
-        report_line(f, "shaders", s.shaders, s.total, note);
-        report_line(f, "song", s.song, s.total, "song_to_binary");
-        report_line(f, "params and tracks", s.tracks, s.total, "names kept for scene_param and uniforms");
-        report_line(f, "other", s.other, s.total, "PE headers, imports, engine tables, padding");
+        report_line(f, "shaders", s.raw[EXPORT_SHADERS], s.packed[EXPORT_SHADERS], s.total, note);
+        report_line(f, "song", s.raw[EXPORT_SONG], s.packed[EXPORT_SONG], s.total, "song_to_binary");
+        report_line(f, "params and tracks", s.raw[EXPORT_TRACKS], s.packed[EXPORT_TRACKS], s.total,
+                    "short names (frozen_names.h), floats as their bits");
+        report_line(f, "other", s.raw[EXPORT_OTHER], s.packed[EXPORT_OTHER], s.total,
+                    "PE headers, imports, engine tables, padding");
+        report_line(f, "unpacking stub", 0, s.stub, s.total, "its headers, imports, unpacker, 512-byte section padding");
+        fprintf(f, "  %-18s %7ld %7ld  packed by `hotloop pack` (docs/export.md)\n", "total", s.linked, s.total);
     }
     if (files[1])
         fclose(files[1]);
@@ -691,8 +929,16 @@ static int build_players(exporter *x)
         fprintf(stderr, "hotloop: error: the export paths may not contain a quote\n");
         return -1;
     }
-    char cmd[3 * PATH_MAX];
-    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' >&2", x->o->src_root, x->out);
+    /* the players are packed by this very program */
+    char self[PATH_MAX] = "", cmd[4 * PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0 || strchr(self, '\'')) {
+        fprintf(stderr, "hotloop: error: cannot find its own path to pack the players\n");
+        return -1;
+    }
+    self[n] = 0;
+    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' >&2",
+             x->o->src_root, x->out, self);
     if (system(cmd) != 0) {
         fprintf(stderr, "hotloop: error: building the players failed (above)\n");
         return -1;
@@ -740,6 +986,8 @@ int export_run(const export_opts *o)
     if (minify_all(x, &before, &after))
         goto done;
     fprintf(stderr, "      %d stages: %zu bytes expanded, %zu minified\n", x->nsh, before, after);
+    if (freeze_names(x))
+        goto done;
     char path[PATH_MAX + 16];
     snprintf(path, sizeof path, "%s/frozen.c", x->out);
     step(x, "writing %s", path);
@@ -756,8 +1004,14 @@ done:
     demo_close(dm);
     offscreen_destroy(off);
     project_free(&x->proj);
-    for (int i = 0; i < 64; i++)
+    for (int i = 0; i < 64; i++) {
         free(x->params[i].data);
+        params_free(&x->ps[i]);
+    }
+    for (int i = 0; i < x->npnames; i++)
+        free(x->pnames[i]);
+    free(x->pnames);
+    minify_names_free(x->names);
     for (int i = 0; i < x->nsh; i++) {
         shader_src_free(&x->sh[i].src);
         free(x->sh[i].min);

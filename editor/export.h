@@ -16,20 +16,19 @@ typedef struct export_opts {
     int check_size;        /* check frames' width (height = width * 9 / 16); 0: 320 */
 } export_opts;
 
-/* where the bytes of demo.exe go */
+/* where the bytes of demo.exe go: as linked (demo.raw.exe) and as packed into demo.exe */
+enum { EXPORT_CODE, EXPORT_SHADERS, EXPORT_SONG, EXPORT_TRACKS, EXPORT_OTHER, EXPORT_PARTS };
 typedef struct export_sizes {
-    long total;            /* the file */
-    long code;             /* .text */
-    long shaders, song, tracks;  /* frozen data, inside .rdata */
-    long other;            /* headers, imports, engine tables, section padding */
+    long total;                   /* demo.exe, the file */
+    long linked;                  /* demo.raw.exe, the player as linked */
+    long stub;                    /* demo.exe's own headers, unpacker and imports */
+    long raw[EXPORT_PARTS];       /* bytes of each part in demo.raw.exe */
+    long packed[EXPORT_PARTS];    /* and what they cost packed (other: headers, imports, tables) */
 } export_sizes;
 
 /* Runs every step with a progress line on stderr and the size report on stdout.
  * Returns 0, 1 for an error in the project, a failed check or build, or a release
  * over EXPORT_BUDGET (the files stay written for inspection). */
 int export_run(const export_opts *o);
-
-/* Reads the section sizes of a PE file into s->total and s->code; 0 or -1. */
-int export_pe_sizes(const char *path, export_sizes *s);
 
 #endif

@@ -13,6 +13,7 @@
 #include "fsio.h"
 #include "image.h"
 #include "midi_import.h"
+#include "pack.h"
 #include "offscreen.h"
 #include "shader.h"
 #include "soundtrack.h"
@@ -52,6 +53,9 @@ static const char usage[] =
     "                       the bytes go; fails over the 128 KiB budget (docs/export.md)\n"
     "  import-midi FILE.mid [--out SONG.txt]\n"
     "                       a Standard MIDI File as song text (docs/song.md), on stdout by default\n"
+    "  pack PLAYER.exe OUT.c\n"
+    "                       compresses a player linked at a fixed address into C source for the\n"
+    "                       unpacking stub (a step of export; docs/export.md)\n"
     "\n"
     "  --project defaults to the bundled demo. --size defaults to 640x360, --samples to 4.\n"
     "  --help, --version\n"
@@ -595,6 +599,8 @@ int main(int argc, char **argv)
         return cmd_expand(argc, argv);
     if (!strcmp(argv[1], "export"))
         return cmd_export(argc, argv);
+    if (!strcmp(argv[1], "pack"))
+        return pack_main(argc - 1, argv + 1);
     if (!strcmp(argv[1], "import-midi"))
         return cmd_import_midi(argc, argv);
     if (!strcmp(argv[1], "edit"))

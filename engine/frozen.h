@@ -7,7 +7,7 @@
 #include <stdint.h>
 
 /* A scene's parameters as bytes (floats are the editor's own bit patterns, so every
- * value is exact):
+ * value is exact; names are the release's short ones, as HL_NAME gives them, engine/names.h):
  *   u8 count, then per parameter: name, NUL; u8 type (param_type); float value[n];
  *   u8 nkeys, then per key: float time; float value[n]; u8 mode (interp)
  * where n = param_components(type), floats little-endian, unaligned. */

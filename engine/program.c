@@ -3,6 +3,7 @@
 #include <string.h>
 #include "clock.h"
 #include "diag.h"
+#include "names.h"
 #include "program.h"
 #ifdef HL_PLAYER
 #include "frozen.h"
@@ -18,10 +19,32 @@ static const char *const stage_name[STAGE_COUNT] = { "vertex", "geometry", "frag
 #endif
 static const GLenum stage_type[STAGE_COUNT] = { GL_VERTEX_SHADER, GL_GEOMETRY_SHADER, GL_FRAGMENT_SHADER };
 static const char *const std_names[U_COUNT] = {
-#define HL_U_NAME(e, s) s,
+#define HL_U_NAME(e, s) HL_NAME(s),
     HL_STD_UNIFORMS(HL_U_NAME)
 #undef HL_U_NAME
 };
+static const char *const attrs[] = {
+#define HL_A_NAME(s) HL_NAME(s),
+    HL_ATTRIBUTES(HL_A_NAME)
+#undef HL_A_NAME
+};
+
+#ifndef HL_PLAYER
+static const char *(*name_map)(void *user, const char *name);
+static void *name_user;
+
+void hl_name_map(const char *(*map)(void *user, const char *name), void *user)
+{
+    name_map = map;
+    name_user = user;
+}
+
+const char *hl_name(const char *name)
+{
+    const char *n = name_map ? name_map(name_user, name) : NULL;
+    return n ? n : name;
+}
+#endif
 
 #ifdef HL_PLAYER
 /* The release: sources come from the frozen table by the names the scene passed; a
@@ -57,8 +80,7 @@ int program_build(program *p, hl_read_fn read, void *user)
         gl.AttachShader(prog, sh);
         gl.DeleteShader(sh);
     }
-    static const char *const attrs[] = { "a_pos", "a_normal", "a_uv", "a_pos2", "a_normal2" };
-    for (int a = 0; a < 5; a++)
+    for (int a = 0; a < (int)(sizeof attrs / sizeof attrs[0]); a++)
         gl.BindAttribLocation(prog, (GLuint)a, attrs[a]);
     gl.LinkProgram(prog);
     gl.GetProgramiv(prog, GL_LINK_STATUS, &status);
@@ -123,9 +145,8 @@ int program_build(program *p, hl_read_fn read, void *user)
     }
     if (ok) {
         prog = gl.CreateProgram();
-        static const char *const attrs[] = { "a_pos", "a_normal", "a_uv", "a_pos2", "a_normal2" };
-        for (int a = 0; a < 5; a++)
-            gl.BindAttribLocation(prog, (GLuint)a, attrs[a]);
+        for (int a = 0; a < (int)(sizeof attrs / sizeof attrs[0]); a++)
+            gl.BindAttribLocation(prog, (GLuint)a, hl_name(attrs[a]));
         for (int s = 0; s < STAGE_COUNT; s++)
             if (sh[s])
                 gl.AttachShader(prog, sh[s]);
@@ -160,7 +181,7 @@ int program_build(program *p, hl_read_fn read, void *user)
         p->src[s] = src[s];
     }
     for (int u = 0; u < U_COUNT; u++)
-        p->loc[u] = gl.GetUniformLocation(prog, std_names[u]);
+        p->loc[u] = gl.GetUniformLocation(prog, hl_name(std_names[u]));
     free(p->param_loc);
     p->param_loc = NULL;
     p->nparam = 0;
@@ -182,7 +203,7 @@ void program_bind_params(program *p, const param_set *ps)
     p->nparam = ps->count;
     GLint *gltype = p->param_loc + ps->count;
     for (int i = 0; i < ps->count; i++) {
-        p->param_loc[i] = gl.GetUniformLocation(p->id, ps->items[i].name);
+        p->param_loc[i] = gl.GetUniformLocation(p->id, hl_name(ps->items[i].name));
         gltype[i] = GL_FLOAT;
     }
     /* ints and bools may be declared int, bool or float in GLSL: set them the way the shader declares them */
@@ -193,9 +214,10 @@ void program_bind_params(program *p, const param_set *ps)
         GLint size;
         GLenum type;
         gl.GetActiveUniform(p->id, (GLuint)u, sizeof name, NULL, &size, &type, name);
-        int i = params_find(ps, name);
-        if (i >= 0)
-            gltype[i] = (GLint)type;
+        GLint loc = gl.GetUniformLocation(p->id, name); /* by location: the names may be renamed */
+        for (int i = 0; i < ps->count; i++)
+            if (loc >= 0 && p->param_loc[i] == loc)
+                gltype[i] = (GLint)type;
     }
 }
 

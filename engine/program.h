@@ -12,9 +12,11 @@ typedef enum prog_stage { STAGE_VERTEX, STAGE_GEOMETRY, STAGE_FRAGMENT, STAGE_CO
 
 /* uniforms every program may declare; set by the engine on each use */
 #define HL_STD_UNIFORMS(X) \
-    X(U_PROJ, "u_proj") X(U_VIEW, "u_view") X(U_MODEL, "u_model") X(U_NORMAL, "u_normal_mat") \
-    X(U_EYE, "u_eye") X(U_TIME, "u_time") X(U_GTIME, "u_global_time") X(U_RES, "u_resolution") \
-    X(U_CLIP, "u_clip") X(U_FADE, "u_fade")
+    X(U_PROJ, u_proj) X(U_VIEW, u_view) X(U_MODEL, u_model) X(U_NORMAL, u_normal_mat) \
+    X(U_EYE, u_eye) X(U_TIME, u_time) X(U_GTIME, u_global_time) X(U_RES, u_resolution) \
+    X(U_CLIP, u_clip) X(U_FADE, u_fade)
+/* vertex attributes, bound to slots 0.. in this order */
+#define HL_ATTRIBUTES(X) X(a_pos) X(a_normal) X(a_uv) X(a_pos2) X(a_normal2)
 typedef enum std_uniform {
 #define HL_U_ENUM(e, s) e,
     HL_STD_UNIFORMS(HL_U_ENUM)

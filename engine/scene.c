@@ -114,10 +114,9 @@ vec3 scene_v3(const scene_ctx *c, int h)
     return v3(v[0], v[1], v[2]);
 }
 
-static GLint cur_loc(scene_ctx *c, const char *name)
-{
-    return c->cur ? gl.GetUniformLocation(c->cur->id, name) : -1;
-}
+GLint scene_uniform(GLuint id, const char *name) { return gl.GetUniformLocation(id, hl_name(name)); }
+
+static GLint cur_loc(scene_ctx *c, const char *name) { return c->cur ? scene_uniform(c->cur->id, name) : -1; }
 
 void scene_u1f(scene_ctx *c, const char *name, float v)
 {

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include "hlmath.h"
 #include "mesh.h"
+#include "names.h"
 #include "params.h"
 #include "program.h"
 
@@ -61,12 +62,15 @@ float scene_f(const scene_ctx *c, int h);         /* value at the frame's time *
 vec3 scene_v3(const scene_ctx *c, int h);
 float scene_f_at(const scene_ctx *c, int h, float t);
 
-/* uniforms by name on the program in use (silently ignored if the shader lacks them) */
+/* uniforms by name, HL_NAME(u_color), on the program in use (silently ignored if the shader
+ * lacks them); parameters by HL_NAME too */
 void scene_u1f(scene_ctx *c, const char *name, float v);
 void scene_u1i(scene_ctx *c, const char *name, int v);
 void scene_u3f(scene_ctx *c, const char *name, vec3 v);
 void scene_u4f(scene_ctx *c, const char *name, vec4 v);
 void scene_umat4(scene_ctx *c, const char *name, mat4 m);
+/* a uniform's location in program id, for scenes that keep it: scene_uniform(p->id, HL_NAME(u_x)) */
+GLint scene_uniform(GLuint id, const char *name);
 
 /* a triangle covering the screen (vertex shader uses gl_VertexID) */
 void scene_fullscreen(const scene_ctx *c);

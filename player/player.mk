@@ -1,15 +1,22 @@
 # player.mk: the release players. The engine and the scenes are compiled a second time
 # with -DHL_PLAYER (editor-only code out: no parser, no file I/O, no messages), around the
-# one frozen.c that `hotloop export` writes into $(RELEASE). Included from the Makefile;
-# the export runs `make players RELEASE=DIR`.
+# one frozen.c that `hotloop export` writes into $(RELEASE), with the frozen_names.h that gives
+# HL_NAME its short names (engine/names.h); the objects live in $(RELEASE)/obj, built
+# for that release's names. Included from the Makefile;
+# the export runs `make players RELEASE=DIR PACKER=its own path`.
+# The Windows players are packed: demo.raw.exe, linked to run at a fixed address, is
+# compressed by `hotloop pack` into packed.win32.c, which player/stub_win32.c unpacks.
 RELEASE ?= $(BUILD)/release
+PACKER  ?= $(HOTLOOP)
+PACK_BASE_WIN32 := 0x10000000
+PACK_BASE_WIN64 := 0x150000000
 
 PLAYER_SRC := $(addprefix engine/,gl.c hlmath.c mesh.c noise.c params.c physics.c sim.c font.c spline.c \
               synth.c scene.c program.c demo.c project.c) $(SCENE_SRC)
 
 # --- Win32: i686, -Os, no C runtime (docs/export.md has what each flag saves)
 WIN_CC      ?= i686-w64-mingw32-gcc
-WIN_CFLAGS  := -std=c11 -Os -DHL_PLAYER -Iengine -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
+WIN_CFLAGS  := -std=c11 -Os -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -Iengine -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
                -msse2 -mfpmath=sse -fno-math-errno -ffunction-sections -fno-asynchronous-unwind-tables \
                -fno-unwind-tables -fno-stack-protector -fno-ident -mno-stack-arg-probe -fomit-frame-pointer \
                -MMD -MP
@@ -18,31 +25,46 @@ WIN_LDFLAGS := -nostdlib -nostartfiles -Wl,-e,_entry -s -Wl,--gc-sections -Wl,--
                -Wl,--disable-reloc-section -Wl,--no-insert-timestamp -Wl,--disable-dynamicbase \
                -Xlinker --stack -Xlinker 0x200000,0x200000
 WIN_LIBS    := -lopengl32 -lwinmm -lgdi32 -luser32 -lkernel32 -lgcc
-WIN_OBJ     := $(patsubst %.c,$(BUILD)/player/win32/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
+WIN_OBJ     := $(patsubst %.c,$(RELEASE)/obj/win32/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
 
-$(BUILD)/player/win32/%.o: %.c
+$(RELEASE)/obj/win32/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(WIN_CC) $(WIN_CFLAGS) -c $< -o $@
 
 # its own memset and memcpy: keep gcc from turning their loops back into calls to themselves
-$(BUILD)/player/win32/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
+$(RELEASE)/obj/win32/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
 
 $(RELEASE)/frozen.win32.o: $(RELEASE)/frozen.c engine/frozen.h
 	$(WIN_CC) $(WIN_CFLAGS) -c $< -o $@
 
-$(RELEASE)/demo.exe: $(WIN_OBJ) $(RELEASE)/frozen.win32.o
-	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -o $@ $^ $(WIN_LIBS)
+$(RELEASE)/demo.raw.exe: $(WIN_OBJ) $(RELEASE)/frozen.win32.o
+	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,--image-base,$(PACK_BASE_WIN32) -o $@ $^ $(WIN_LIBS)
+
+$(RELEASE)/packed.win32.c: $(RELEASE)/demo.raw.exe
+	$(PACKER) pack $< $@
+
+# the stub's own loops stay loops (it has no memset to call)
+STUB_CFLAGS = -fno-tree-loop-distribute-patterns -fno-builtin
+$(RELEASE)/stub.win32.o: player/stub_win32.c engine/unpack.h
+	$(WIN_CC) $(WIN_CFLAGS) $(STUB_CFLAGS) -c $< -o $@
+$(RELEASE)/unpack.win32.o: engine/unpack.c engine/unpack.h
+	$(WIN_CC) $(WIN_CFLAGS) $(STUB_CFLAGS) -c $< -o $@
+$(RELEASE)/packed.win32.o: $(RELEASE)/packed.win32.c engine/unpack.h
+	$(WIN_CC) $(WIN_CFLAGS) -c $< -o $@
+
+$(RELEASE)/demo.exe: $(RELEASE)/stub.win32.o $(RELEASE)/unpack.win32.o $(RELEASE)/packed.win32.o
+	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -o $@ $^ -luser32 -lkernel32
 
 # --- Linux: the same frozen data and HL_PLAYER engine, drawn headless through EGL
-LINUX_OBJ := $(patsubst %.c,$(BUILD)/player/linux/%.o,$(PLAYER_SRC) player/linux_main.c) \
+LINUX_OBJ := $(patsubst %.c,$(RELEASE)/obj/linux/%.o,$(PLAYER_SRC) player/linux_main.c) \
              $(BUILD)/editor/offscreen_egl.o $(BUILD)/editor/image.o
 
-$(BUILD)/player/linux/%.o: %.c
+$(RELEASE)/obj/linux/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -DHL_PLAYER -c $< -o $@
+	$(CC) $(CFLAGS) -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -c $< -o $@
 
 $(RELEASE)/frozen.linux.o: $(RELEASE)/frozen.c engine/frozen.h
-	$(CC) $(CFLAGS) -DHL_PLAYER -c $< -o $@
+	$(CC) $(CFLAGS) -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -c $< -o $@
 
 $(RELEASE)/demo: $(LINUX_OBJ) $(RELEASE)/frozen.linux.o
 	$(CC) $(LDFLAGS) -o $@ $^ -lEGL -lOpenGL -lm
@@ -53,20 +75,38 @@ players: $(RELEASE)/demo.exe $(RELEASE)/demo
 # --- the same Win32 player for x86-64: for running the release under wine64 where the
 # kernel runs no 32-bit code (ia32_emulation=off); not the release itself
 WIN64_CC    ?= x86_64-w64-mingw32-gcc
-WIN64_OBJ   := $(patsubst %.c,$(BUILD)/player/win64/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
+WIN64_OBJ   := $(patsubst %.c,$(RELEASE)/obj/win64/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
 WIN64_CFLAGS = $(filter-out -msse2 -mfpmath=sse,$(WIN_CFLAGS))
 
-$(BUILD)/player/win64/%.o: %.c
+$(RELEASE)/obj/win64/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(WIN64_CC) $(WIN64_CFLAGS) -c $< -o $@
 
-$(BUILD)/player/win64/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
+$(RELEASE)/obj/win64/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
 
 $(RELEASE)/frozen.win64.o: $(RELEASE)/frozen.c engine/frozen.h
 	$(WIN64_CC) $(WIN64_CFLAGS) -c $< -o $@
 
-$(RELEASE)/demo64.exe: $(WIN64_OBJ) $(RELEASE)/frozen.win64.o
-	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -o $@ $^ $(WIN_LIBS)
+$(RELEASE)/demo.raw64.exe: $(WIN64_OBJ) $(RELEASE)/frozen.win64.o
+	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -Wl,--image-base,$(PACK_BASE_WIN64) \
+	    -o $@ $^ $(WIN_LIBS)
+
+$(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe
+	$(PACKER) pack $< $@
+$(RELEASE)/stub.win64.o: player/stub_win32.c engine/unpack.h
+	$(WIN64_CC) $(WIN64_CFLAGS) $(STUB_CFLAGS) -c $< -o $@
+$(RELEASE)/unpack.win64.o: engine/unpack.c engine/unpack.h
+	$(WIN64_CC) $(WIN64_CFLAGS) $(STUB_CFLAGS) -c $< -o $@
+$(RELEASE)/packed.win64.o: $(RELEASE)/packed.win64.c engine/unpack.h
+	$(WIN64_CC) $(WIN64_CFLAGS) -c $< -o $@
+
+$(RELEASE)/demo64.exe: $(RELEASE)/stub.win64.o $(RELEASE)/unpack.win64.o $(RELEASE)/packed.win64.o
+	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -o $@ $^ -luser32 -lkernel32
 
 .PHONY: player-win64
 player-win64: $(RELEASE)/demo64.exe
+
+# a release outside $(BUILD) keeps its objects' dependencies (frozen_names.h among them) there
+ifneq ($(filter $(BUILD)/%,$(RELEASE)),$(RELEASE))
+-include $(shell find $(RELEASE) -name '*.d' 2>/dev/null)
+endif

@@ -16,13 +16,13 @@
 
 /* every parameter the C code reads; the rest bind to shader uniforms by name */
 #define DISPLACE_PARAMS(X) \
-    X(P_FACETED, "faceted") X(P_RODS, "rods") X(P_ROD_WIDTH, "rod_width") X(P_ROD_LENGTH, "rod_length") \
-    X(P_BALL_RADIUS, "ball_radius") X(P_HUB, "hub") X(P_HUB_RADIUS, "hub_radius") X(P_GROW_TIME, "grow_time") \
-    X(P_ROD_COLOR, "rod_color") X(P_ROD_SPEC, "rod_spec") X(P_ROD_SHININESS, "rod_shininess") \
-    X(P_SWING, "swing") X(P_SWING_PERIOD, "swing_period") X(P_SWAY, "sway") X(P_SPIN, "spin") \
-    X(P_CAM_DIST, "cam_dist") X(P_CAM_HEIGHT, "cam_height") X(P_CAM_ORBIT, "cam_orbit") \
-    X(P_CAM_ANGLE, "cam_angle") X(P_CAM_TARGET, "cam_target") X(P_BG_BOTTOM, "bg_bottom") \
-    X(P_DISSOLVE, "dissolve")
+    X(P_FACETED, faceted) X(P_RODS, rods) X(P_ROD_WIDTH, rod_width) X(P_ROD_LENGTH, rod_length) \
+    X(P_BALL_RADIUS, ball_radius) X(P_HUB, hub) X(P_HUB_RADIUS, hub_radius) X(P_GROW_TIME, grow_time) \
+    X(P_ROD_COLOR, rod_color) X(P_ROD_SPEC, rod_spec) X(P_ROD_SHININESS, rod_shininess) \
+    X(P_SWING, swing) X(P_SWING_PERIOD, swing_period) X(P_SWAY, sway) X(P_SPIN, spin) \
+    X(P_CAM_DIST, cam_dist) X(P_CAM_HEIGHT, cam_height) X(P_CAM_ORBIT, cam_orbit) \
+    X(P_CAM_ANGLE, cam_angle) X(P_CAM_TARGET, cam_target) X(P_BG_BOTTOM, bg_bottom) \
+    X(P_DISSOLVE, dissolve)
 
 typedef enum displace_param {
 #define DP_ENUM(e, s) e,
@@ -32,7 +32,7 @@ typedef enum displace_param {
 } displace_param;
 
 static const char *const param_names[P_COUNT] = {
-#define DP_NAME(e, s) s,
+#define DP_NAME(e, s) HL_NAME(s),
     DISPLACE_PARAMS(DP_NAME)
 #undef DP_NAME
 };
@@ -141,7 +141,7 @@ static int init(scene_ctx *c)
 static void draw_ball(scene_ctx *c, const gpu_mesh *mesh, mat4 model, unsigned seed)
 {
     scene_model(c, model);
-    scene_u3f(c, "u_seed", v3(scene_hash(seed, 11) * 61.0f, scene_hash(seed, 12) * 61.0f,
+    scene_u3f(c, HL_NAME(u_seed), v3(scene_hash(seed, 11) * 61.0f, scene_hash(seed, 12) * 61.0f,
                               scene_hash(seed, 13) * 61.0f));
     mesh_draw(mesh);
 }
@@ -198,9 +198,9 @@ static void draw(scene_ctx *c, float t)
     }
 
     scene_use(c, s->lit);
-    scene_u3f(c, "u_color", scene_v3(c, h[P_ROD_COLOR]));
-    scene_u3f(c, "u_spec", scene_v3(c, h[P_ROD_SPEC]));
-    scene_u1f(c, "u_shininess", scene_f(c, h[P_ROD_SHININESS]));
+    scene_u3f(c, HL_NAME(u_color), scene_v3(c, h[P_ROD_COLOR]));
+    scene_u3f(c, HL_NAME(u_spec), scene_v3(c, h[P_ROD_SPEC]));
+    scene_u1f(c, HL_NAME(u_shininess), scene_f(c, h[P_ROD_SHININESS]));
     for (int k = 0; k < n; k++) {
         scene_model(c, rods[k]);
         mesh_draw(&s->rod);

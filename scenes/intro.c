@@ -45,11 +45,11 @@ enum { P_GROWTH, P_LEAVES, P_TEXT, P_SPARKS, P_DISK, P_TREE_COUNT, P_TREE_DEPTH,
        P_TEXT_GLOW, P_SPARK_COUNT, P_CAM_HEIGHT, P_CAM_DIST, P_CAM_TARGET, P_CAM_DRIFT, P_CAM_FOV, P_AO, P_COUNT };
 
 static const char *const intro_param_names[P_COUNT] = {
-    "growth", "leaves", "text", "sparks", "disk", "tree_count", "tree_depth", "tree_seed", "tree_ring",
-    "tree_height", "tree_radius", "tree_spread", "tree_fork", "tree_spin", "sway_amp", "sway_speed",
-    "bark_a", "bark_b", "tip_color", "leaf_a", "leaf_b", "leaf_size", "leaf_glow", "disk_radius",
-    "rim_color", "text_radius", "text_height", "text_size", "text_spin", "text_front", "text_color", "text_glow",
-    "spark_count", "cam_height", "cam_dist", "cam_target", "cam_drift", "cam_fov", "ground_ao",
+    HL_NAME(growth), HL_NAME(leaves), HL_NAME(text), HL_NAME(sparks), HL_NAME(disk), HL_NAME(tree_count), HL_NAME(tree_depth), HL_NAME(tree_seed), HL_NAME(tree_ring),
+    HL_NAME(tree_height), HL_NAME(tree_radius), HL_NAME(tree_spread), HL_NAME(tree_fork), HL_NAME(tree_spin), HL_NAME(sway_amp), HL_NAME(sway_speed),
+    HL_NAME(bark_a), HL_NAME(bark_b), HL_NAME(tip_color), HL_NAME(leaf_a), HL_NAME(leaf_b), HL_NAME(leaf_size), HL_NAME(leaf_glow), HL_NAME(disk_radius),
+    HL_NAME(rim_color), HL_NAME(text_radius), HL_NAME(text_height), HL_NAME(text_size), HL_NAME(text_spin), HL_NAME(text_front), HL_NAME(text_color), HL_NAME(text_glow),
+    HL_NAME(spark_count), HL_NAME(cam_height), HL_NAME(cam_dist), HL_NAME(cam_target), HL_NAME(cam_drift), HL_NAME(cam_fov), HL_NAME(ground_ao),
 };
 
 typedef struct intro_state {
@@ -370,10 +370,10 @@ static int init(scene_ctx *c)
     s->spark = scene_program(c, "intro_spark.vert", NULL, "intro_spark.frag");
     if (!s->obj || !s->ground || !s->bg || !s->spark)
         return -1;
-    s->obj_inst = gl.GetUniformLocation(s->obj->id, "u_inst");
-    s->obj_arc = gl.GetUniformLocation(s->obj->id, "u_arc");
-    s->obj_glow = gl.GetUniformLocation(s->obj->id, "u_glow");
-    s->ground_trees = gl.GetUniformLocation(s->ground->id, "u_trees");
+    s->obj_inst = scene_uniform(s->obj->id, HL_NAME(u_inst));
+    s->obj_arc = scene_uniform(s->obj->id, HL_NAME(u_arc));
+    s->obj_glow = scene_uniform(s->obj->id, HL_NAME(u_glow));
+    s->ground_trees = scene_uniform(s->ground->id, HL_NAME(u_trees));
 
     s->cyl = upload_free(mesh_cylinder(&(mesh_desc){ .slices = 14, .radius = 1, .radius2 = INTRO_TAPER }));
     s->sphere = upload_free(mesh_sphere(&(mesh_desc){ .slices = 12, .stacks = 7 }));

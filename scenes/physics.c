@@ -29,12 +29,12 @@ enum {
 };
 
 static const char *const param_names[P_COUNT] = {
-    "cam_dist", "cam_height", "cam_target_y", "cam_spin", "cam_angle", "cam_fov",
-    "grow", "grow_stagger", "cyl_count", "cyl_ring", "cyl_h_min", "cyl_h_max", "cyl_radius", "cap_radius",
-    "emit_rate", "max_balls", "ball_radius", "ball_size_var", "speed_h", "speed_v", "speed_v_low",
-    "gravity", "restitution", "ball_restitution", "friction",
-    "ball_sat", "ball_val", "ball_lod_dist", "cyl_color", "cap_color", "cap_alpha",
-    "light_pos", "fog_color", "floor_radius",
+    HL_NAME(cam_dist), HL_NAME(cam_height), HL_NAME(cam_target_y), HL_NAME(cam_spin), HL_NAME(cam_angle), HL_NAME(cam_fov),
+    HL_NAME(grow), HL_NAME(grow_stagger), HL_NAME(cyl_count), HL_NAME(cyl_ring), HL_NAME(cyl_h_min), HL_NAME(cyl_h_max), HL_NAME(cyl_radius), HL_NAME(cap_radius),
+    HL_NAME(emit_rate), HL_NAME(max_balls), HL_NAME(ball_radius), HL_NAME(ball_size_var), HL_NAME(speed_h), HL_NAME(speed_v), HL_NAME(speed_v_low),
+    HL_NAME(gravity), HL_NAME(restitution), HL_NAME(ball_restitution), HL_NAME(friction),
+    HL_NAME(ball_sat), HL_NAME(ball_val), HL_NAME(ball_lod_dist), HL_NAME(cyl_color), HL_NAME(cap_color), HL_NAME(cap_alpha),
+    HL_NAME(light_pos), HL_NAME(fog_color), HL_NAME(floor_radius),
 };
 
 /* one level of detail of the balls, filled into batches of BATCH instances */
@@ -239,7 +239,7 @@ static void use(scene_ctx *c, const pass *p, const program *prog)
     if (p->reflected) {
         /* the mirrored scene is lit by the mirrored light, so it shows the real lighting */
         vec3 lp = scene_v3(c, ((physics_state *)c->state)->h[P_LIGHT_POS]);
-        scene_u3f(c, "light_pos", v3(lp.x, -lp.y, lp.z));
+        scene_u3f(c, HL_NAME(light_pos), v3(lp.x, -lp.y, lp.z));
     }
 }
 
@@ -249,19 +249,19 @@ static void draw_cylinders(scene_ctx *c, const pass *p)
     const phys_world *w = &p->ws->w;
     vec3 base_col = scene_v3(c, s->h[P_CYL_COLOR]);
     use(c, p, s->lit);
-    scene_u3f(c, "u_spec", v3(0.9f, 0.9f, 0.9f));
-    scene_u1f(c, "u_shininess", 60.0f);
+    scene_u3f(c, HL_NAME(u_spec), v3(0.9f, 0.9f, 0.9f));
+    scene_u1f(c, HL_NAME(u_shininess), 60.0f);
     for (int i = 0; i < w->ncyls; i++) {
         const phys_cyl *pc = &w->cyls[i];
         if (pc->r <= 0.0f || pc->h <= 0.0f)
             continue;
         vec3 tint = hsv(m_fract((float)i / (float)w->ncyls + 0.55f), 0.6f, 1.0f);
-        scene_u3f(c, "u_color", v3_mul(base_col, tint));
-        scene_u3f(c, "u_emissive", v3_scale(tint, 0.04f));
+        scene_u3f(c, HL_NAME(u_color), v3_mul(base_col, tint));
+        scene_u3f(c, HL_NAME(u_emissive), v3_scale(tint, 0.04f));
         scene_model(c, placed(p, m4_mul(m4_translate(pc->base), m4_scale(v3(pc->r, pc->h, pc->r)))));
         mesh_draw(&s->cyl);
     }
-    scene_u3f(c, "u_emissive", v3(0, 0, 0));
+    scene_u3f(c, HL_NAME(u_emissive), v3(0, 0, 0));
 }
 
 static void flush(const physics_state *s, ball_batch *bb)
@@ -314,8 +314,8 @@ static void draw_balls(scene_ctx *c, const pass *p)
     near->mesh = p->reflected ? &s->ball_lo : &s->ball;
     far->mesh = p->reflected ? &s->ball_lo : &s->ball_mid;
     use(c, p, s->balls);
-    s->loc_ball = gl.GetUniformLocation(s->balls->id, "u_ball"); /* the id changes when the shader is rebuilt */
-    s->loc_ball_col = gl.GetUniformLocation(s->balls->id, "u_ball_col");
+    s->loc_ball = scene_uniform(s->balls->id, HL_NAME(u_ball)); /* the id changes when the shader is rebuilt */
+    s->loc_ball_col = scene_uniform(s->balls->id, HL_NAME(u_ball_col));
     scene_model(c, p->mirror);
     for (int i = 0; i < ws->w.nballs; i++) {
         const phys_ball *b = &ws->w.balls[i];
@@ -365,14 +365,14 @@ static void draw_caps(scene_ctx *c, const pass *p)
         return;
     vec3 cap_col = scene_v3(c, s->h[P_CAP_COLOR]);
     use(c, p, s->glass);
-    scene_u1f(c, "u_alpha", scene_f(c, s->h[P_CAP_ALPHA]));
+    scene_u1f(c, HL_NAME(u_alpha), scene_f(c, s->h[P_CAP_ALPHA]));
     gl.Enable(GL_BLEND);
     gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE); /* the frame stays opaque */
     gl.DepthMask(GL_FALSE);
     for (int k = 0; k < n; k++) {
         const phys_cyl *pc = &w->cyls[order[k]];
         vec3 tint = hsv(m_fract((float)order[k] / (float)w->ncyls + 0.55f), 0.35f, 1.0f);
-        scene_u3f(c, "u_color", v3_mul(cap_col, tint));
+        scene_u3f(c, HL_NAME(u_color), v3_mul(cap_col, tint));
         vec3 centre = v3(pc->base.x, pc->base.y + pc->h, pc->base.z);
         scene_model(c, placed(p, m4_mul(m4_translate(centre), m4_scale(v3(pc->cap_r, pc->cap_r, pc->cap_r)))));
         if (!p->reflected) { /* the inside shows through the glass; in the reflection it is not missed */

@@ -25,11 +25,11 @@ enum {
     P_COUNT
 };
 static const char *const param_names[P_COUNT] = {
-    "spiral_radius", "spiral_pitch", "spiral_turns", "tube_radius", "rings", "ring_width",
-    "curve_grow", "ctrl_alpha", "ring_grow", "blend",
-    "cam_az", "cam_elev", "cam_dist", "cam_fly", "cam_s", "cam_look", "exit_glide",
-    "spokes", "end_scale", "end_alpha", "end_dist",
-    "light_pos", "curve_color", "ctrl_color", "spoke_color", "text_color", "text_glow",
+    HL_NAME(spiral_radius), HL_NAME(spiral_pitch), HL_NAME(spiral_turns), HL_NAME(tube_radius), HL_NAME(rings), HL_NAME(ring_width),
+    HL_NAME(curve_grow), HL_NAME(ctrl_alpha), HL_NAME(ring_grow), HL_NAME(blend),
+    HL_NAME(cam_az), HL_NAME(cam_elev), HL_NAME(cam_dist), HL_NAME(cam_fly), HL_NAME(cam_s), HL_NAME(cam_look), HL_NAME(exit_glide),
+    HL_NAME(spokes), HL_NAME(end_scale), HL_NAME(end_alpha), HL_NAME(end_dist),
+    HL_NAME(light_pos), HL_NAME(curve_color), HL_NAME(ctrl_color), HL_NAME(spoke_color), HL_NAME(text_color), HL_NAME(text_glow),
 };
 
 typedef struct spline_state {
@@ -296,8 +296,8 @@ static void draw_range(const gpu_mesh *g, unsigned mode, int first, int count)
 static void use(scene_ctx *c, const program *p, vec3 light)
 {
     scene_use(c, p);
-    scene_u3f(c, "light_pos", light);
-    scene_u1f(c, "u_blend", 0.0f);
+    scene_u3f(c, HL_NAME(light_pos), light);
+    scene_u1f(c, HL_NAME(u_blend), 0.0f);
 }
 
 /* past the exit the camera glides to a stop: same speed at the exit, none at the end */
@@ -351,7 +351,7 @@ static void draw(scene_ctx *c, float t)
     gl.Disable(GL_DEPTH_TEST);
     gl.DepthMask(GL_FALSE);
     scene_use(c, s->sky);
-    scene_umat4(c, "u_inv_vp", m4_inverse(m4_mul(c->proj, c->view)));
+    scene_umat4(c, HL_NAME(u_inv_vp), m4_inverse(m4_mul(c->proj, c->view)));
     scene_fullscreen(c);
     gl.DepthMask(GL_TRUE);
     gl.Enable(GL_DEPTH_TEST);
@@ -361,8 +361,8 @@ static void draw(scene_ctx *c, float t)
     int segs = SAMPLES / 2 - 1, shown = (int)(grow * (float)segs);
     if (shown > 0 && fly < 0.02f) {
         use(c, s->glow, light);
-        scene_u3f(c, "u_color", scene_v3(c, s->h[P_CURVE_COLOR]));
-        scene_u1f(c, "u_alpha", 1.0f);
+        scene_u3f(c, HL_NAME(u_color), scene_v3(c, s->h[P_CURVE_COLOR]));
+        scene_u1f(c, HL_NAME(u_alpha), 1.0f);
         int per = CURVE_SLICES * 6;
         draw_range(&s->curve, GL_TRIANGLES, (segs - shown) * per, shown * per);
     }
@@ -374,10 +374,10 @@ static void draw(scene_ctx *c, float t)
         gl.BlendFunc(GL_SRC_ALPHA, GL_ONE);
         gl.DepthMask(GL_FALSE);
         use(c, s->glow, light);
-        scene_u3f(c, "u_color", scene_v3(c, s->h[P_CTRL_COLOR]));
-        scene_u1f(c, "u_alpha", ca);
+        scene_u3f(c, HL_NAME(u_color), scene_v3(c, s->h[P_CTRL_COLOR]));
+        scene_u1f(c, HL_NAME(u_alpha), ca);
         mesh_draw(&s->points);
-        scene_u1f(c, "u_alpha", ca * 0.5f);
+        scene_u1f(c, HL_NAME(u_alpha), ca * 0.5f);
         gl.BindVertexArray(s->polygon.vao);
         gl.DrawArrays(GL_LINE_STRIP, 0, s->nctrl);
         gl.DepthMask(GL_TRUE);
@@ -386,10 +386,10 @@ static void draw(scene_ctx *c, float t)
 
     /* the rings: grown ones in one draw, the few still growing scaled about their centres */
     use(c, s->tunnel, light);
-    scene_u1f(c, "u_blend", F(P_BLEND));
-    scene_u1f(c, "u_rings", (float)s->nrings);
-    scene_u3f(c, "u_spec", v3(0.9f, 0.6f, 0.35f));
-    scene_u1f(c, "u_shininess", 12.0f);
+    scene_u1f(c, HL_NAME(u_blend), F(P_BLEND));
+    scene_u1f(c, HL_NAME(u_rings), (float)s->nrings);
+    scene_u3f(c, HL_NAME(u_spec), v3(0.9f, 0.6f, 0.35f));
+    scene_u1f(c, HL_NAME(u_shininess), 12.0f);
     float g = F(P_RING_GROW) * ((float)s->nrings + RING_RAMP);
     int full = (int)m_clamp(m_floor(g - RING_RAMP) + 1.0f, 0.0f, (float)s->nrings); /* g - j >= RAMP */
     if (full > 0)
@@ -411,11 +411,11 @@ static void draw(scene_ctx *c, float t)
     if (sp > 0.004f) {
         gl.Disable(GL_CULL_FACE);
         use(c, s->spoke, light);
-        scene_u3f(c, "u_color", scene_v3(c, s->h[P_SPOKE_COLOR]));
-        scene_u1f(c, "u_alpha", 1.0f);
-        scene_u1f(c, "u_spokes", sp);
-        scene_u1f(c, "u_r_out", s->tube * 0.97f);
-        scene_u1f(c, "u_r_in", s->tube * 0.35f);
+        scene_u3f(c, HL_NAME(u_color), scene_v3(c, s->h[P_SPOKE_COLOR]));
+        scene_u1f(c, HL_NAME(u_alpha), 1.0f);
+        scene_u1f(c, HL_NAME(u_spokes), sp);
+        scene_u1f(c, HL_NAME(u_r_out), s->tube * 0.97f);
+        scene_u1f(c, HL_NAME(u_r_in), s->tube * 0.35f);
         mesh_draw(&s->spokes);
         gl.Enable(GL_CULL_FACE);
     }
@@ -434,11 +434,11 @@ static void draw(scene_ctx *c, float t)
         gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
         use(c, s->lit, light);
         scene_model(c, mdl);
-        scene_u3f(c, "u_color", scene_v3(c, s->h[P_TEXT_COLOR]));
-        scene_u3f(c, "u_emissive", scene_v3(c, s->h[P_TEXT_GLOW]));
-        scene_u3f(c, "u_spec", v3(1, 0.9f, 0.7f));
-        scene_u1f(c, "u_shininess", 60.0f);
-        scene_u1f(c, "u_alpha", ea);
+        scene_u3f(c, HL_NAME(u_color), scene_v3(c, s->h[P_TEXT_COLOR]));
+        scene_u3f(c, HL_NAME(u_emissive), scene_v3(c, s->h[P_TEXT_GLOW]));
+        scene_u3f(c, HL_NAME(u_spec), v3(1, 0.9f, 0.7f));
+        scene_u1f(c, HL_NAME(u_shininess), 60.0f);
+        scene_u1f(c, HL_NAME(u_alpha), ea);
         mesh_draw(&s->text);
         gl.Disable(GL_BLEND);
     }

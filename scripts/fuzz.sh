@@ -28,11 +28,12 @@ for src in tests/fuzz_*.c; do
         fuzz_hid) seeds="" srcs="editor/hid_learn.c" ;;
         fuzz_song) seeds="scenes/song.txt"
                   srcs="engine/song.c engine/synth.c engine/hlmath.c engine/diag.c" ;;
+        fuzz_pack) seeds="tests/data/*.frag" srcs="editor/pack.c engine/unpack.c editor/fsio.c engine/diag.c" ;;
         *) seeds="" srcs="engine/*.c" ;;
     esac
     for s in $seeds; do [ -f "$s" ] && cp "$s" "$corpus/"; done
     # shellcheck disable=SC2086
-    if ! $cc $flags "$src" $srcs -linih -o "$bin" 2>"$build/$name.build.log"; then
+    if ! $cc $flags "$src" $srcs -linih -lm -o "$bin" 2>"$build/$name.build.log"; then
         echo "$name: build failed:" && sed 's/^/    /' "$build/$name.build.log"
         failed=$((failed + 1))
         continue

@@ -61,10 +61,31 @@ done
 cmp -s "$tmp/song.wav" "$tmp/frozen.wav" && ok "the frozen song renders the same samples" ||
     bad "the frozen song renders the same samples" "$(cat "$tmp/log")"
 
+# --- renamed names: no long uniform, attribute or parameter name is left in the player
+names="$rel/frozen_names.h"
+if [ -f "$names" ]; then
+    renamed=0 left=""
+    while read -r _ macro short; do
+        long=${macro#HLN_} short=${short//\"/}
+        [ "$long" = "$short" ] && continue
+        renamed=$((renamed + 1))
+        LC_ALL=C grep -q -a -P "\\x00$long\\x00" "$rel/demo.raw.exe" && left="$left $long"
+    done < <(grep '^#define HLN_' "$names")
+    [ "$renamed" -gt 50 ] && [ -z "$left" ] &&
+        ok "$renamed uniform, attribute and parameter names renamed, none left in the player" ||
+        bad "names renamed: $renamed; left in demo.raw.exe:${left:- none}"
+else
+    bad "the export writes frozen_names.h"
+fi
+
 # --- the Win32 binary
 dlls=$(i686-w64-mingw32-objdump -p "$rel/demo.exe" | sed -n 's/^\s*DLL Name: //p' | tr a-z A-Z | sort | tr '\n' ' ')
 extra=$(tr ' ' '\n' <<<"$dlls" | grep -v -E '^(KERNEL32|USER32|GDI32|OPENGL32|WINMM)\.DLL$' | grep . || true)
 [ -n "$dlls" ] && [ -z "$extra" ] && ok "demo.exe imports only $dlls" || bad "demo.exe imports $dlls"
+# and the player inside, whose imports the stub resolves
+dlls=$(i686-w64-mingw32-objdump -p "$rel/demo.raw.exe" | sed -n 's/^\s*DLL Name: //p' | tr a-z A-Z | sort | tr '\n' ' ')
+extra=$(tr ' ' '\n' <<<"$dlls" | grep -v -E '^(KERNEL32|USER32|GDI32|OPENGL32|WINMM)\.DLL$' | grep . || true)
+[ -n "$dlls" ] && [ -z "$extra" ] && ok "the packed player imports only $dlls" || bad "the packed player imports $dlls"
 i686-w64-mingw32-objdump -h "$rel/demo.exe" | grep -q '\.reloc' && bad "demo.exe has a .reloc section" ||
     ok "demo.exe has no relocations"
 i686-w64-mingw32-objdump -f "$rel/demo.exe" | grep -q 'pei-i386' && ok "demo.exe is i386 PE" || bad "demo.exe is not i386 PE"

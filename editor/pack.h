@@ -1,0 +1,36 @@
+/* pack: the export's exe packer. Compresses the linked player's image (engine/unpack.h has
+ * the format) into a C array that player/stub_win32.c unpacks at the address the player was
+ * linked for, resolves its imports and runs. Also tells where the packed bytes go: the cost
+ * of each input byte in bits, so the size report can split the packed file by part. */
+#ifndef HL_PACK_H
+#define HL_PACK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Compresses n bytes. *out (malloc'd, *out_len bytes) unpacks with unpack(); cost, if not
+ * NULL, receives n entries: the bits spent on each input byte (a match's bits spread over
+ * its bytes). Returns 0, or -1 when out of memory. */
+int pack_compress(const uint8_t *in, size_t n, uint8_t **out, size_t *out_len, float *cost);
+
+/* The encoder's side of unpack_unfilter_calls. */
+void pack_filter_calls(uint8_t *p, size_t n);
+
+/* A linked Win32 or Win64 player laid out as in memory, from its first section on. */
+typedef struct pack_image {
+    uint8_t *img;               /* malloc'd, size bytes, image[first ..] */
+    size_t size;                /* bytes from `first` to the end of the last section's data */
+    uint64_t base;              /* the address it was linked for */
+    uint32_t first, span;       /* RVA of the first section; SizeOfImage */
+    uint32_t entry, imports;    /* RVAs of the entry point and the import directory */
+    uint32_t text, text_size;   /* RVA and size of .text (the call filter's range) */
+    int pe64;
+} pack_image;
+
+/* Reads a linked PE file into im. Errors (not a PE, relocations, TLS, ...) go to err. */
+int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t errn);
+
+/* hotloop pack IN.exe OUT.c: writes the packed image of IN as C source for the stub. */
+int pack_main(int argc, char **argv);
+
+#endif

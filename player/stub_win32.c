@@ -1,0 +1,44 @@
+/* stub_win32: what demo.exe runs first. The player itself is packed inside (hotloop pack,
+ * editor/pack.c): this reserves the memory the player was linked for, unpacks it there,
+ * fills its import table the way the Windows loader would, and enters it. */
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+#include "unpack.h"
+
+void entry(void);
+
+static void die(const char *what, const char *name)
+{
+    char msg[160];
+    lstrcpyA(msg, what);
+    lstrcatA(msg, name);
+    MessageBoxA(NULL, msg, "demo", MB_OK | MB_ICONERROR);
+    ExitProcess(1);
+}
+
+/* the models live on the stack: without a .bss the headers fit in 512 bytes */
+void entry(void)
+{
+    unpack_state models;
+    const unpack_image *u = &unpack_info;
+    uint8_t *b = VirtualAlloc((void *)u->base, u->span, MEM_RESERVE | MEM_COMMIT, PAGE_EXECUTE_READWRITE);
+    if (b != (uint8_t *)u->base)
+        die("cannot have the demo's memory", "");
+    unpack(&models, unpack_data, b + u->first, u->size);
+    unpack_unfilter_calls(b + u->text, u->text_size);
+    for (IMAGE_IMPORT_DESCRIPTOR *d = (IMAGE_IMPORT_DESCRIPTOR *)(b + u->imports); d->Name; d++) {
+        const char *dll = (const char *)b + d->Name;
+        HMODULE m = LoadLibraryA(dll);
+        if (!m)
+            die("cannot load ", dll);
+        const uintptr_t *name = (const uintptr_t *)(b + (d->OriginalFirstThunk ? d->OriginalFirstThunk : d->FirstThunk));
+        FARPROC *slot = (FARPROC *)(b + d->FirstThunk);
+        for (; *name; name++, slot++) {
+            const char *fn = IMAGE_SNAP_BY_ORDINAL(*name) ? (const char *)(*name & 0xffff) : (const char *)b + *name + 2;
+            if (!(*slot = GetProcAddress(m, fn)))
+                die("cannot find a function in ", dll);
+        }
+    }
+    ((void (*)(void))(b + u->entry))();
+    ExitProcess(0);
+}

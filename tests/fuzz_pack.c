@@ -1,0 +1,35 @@
+/* fuzz_pack: libFuzzer target for the exe packer. Any input packed and unpacked comes back
+ * byte for byte, the unpacker reading only the packed bytes (an exact-size copy under ASan);
+ * the call filter is undone exactly; the PE reader takes the input as a file and answers.
+ * Built and run by scripts/fuzz.sh. */
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include "pack.h"
+#include "unpack.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    uint8_t *packed = NULL, *exact, *back = malloc(size + 1), *filtered = malloc(size + 1);
+    size_t len = 0;
+    if (!back || !filtered || pack_compress(data, size, &packed, &len, NULL))
+        abort();
+    if (!(exact = malloc(len)))
+        abort();
+    memcpy(exact, packed, len);
+    static unpack_state st;
+    unpack(&st, exact, back, size);
+    if (memcmp(back, data, size))
+        abort();
+    memcpy(filtered, data, size);
+    pack_filter_calls(filtered, size);
+    unpack_unfilter_calls(filtered, size);
+    if (memcmp(filtered, data, size))
+        abort();
+    char err[160];
+    pack_image im;
+    if (!pack_load_pe(data, size, &im, err, sizeof err))
+        free(im.img);
+    free(packed), free(exact), free(back), free(filtered);
+    return 0;
+}

@@ -1,0 +1,233 @@
+/* test_pack: the exe packer (editor/pack.c) against the release's unpacker (engine/unpack.c):
+ * every input comes back byte for byte (the unpacker reading no byte past the packed data),
+ * inputs with structure come out smaller, the per-byte costs add up to the packed size,
+ * the call filter is undone exactly, and the PE reader takes a player apart or says why not. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "pack.h"
+#include "unpack.h"
+
+static uint32_t rng = 12345;
+static uint32_t next(void) { return rng = rng * 1664525u + 1013904223u; }
+
+/* packs and unpacks; returns the packed size */
+static size_t roundtrip(const uint8_t *in, size_t n)
+{
+    uint8_t *packed = NULL;
+    size_t len = 0;
+    float *cost = malloc(n * sizeof *cost + 1);
+    assert_int_equal(pack_compress(in, n, &packed, &len, cost), 0);
+    /* an exact-size copy: under ASan a read past the end is an error */
+    uint8_t *exact = malloc(len), *back = malloc(n + 1);
+    memcpy(exact, packed, len);
+    static unpack_state st;
+    unpack(&st, exact, back, n);
+    assert_memory_equal(back, in, n);
+    double bits = 0;
+    for (size_t i = 0; i < n; i++) {
+        assert_true(cost[i] >= 0);
+        bits += cost[i];
+    }
+    /* the range coder spends what the models' prices say, give or take its last bytes */
+    assert_true(bits / 8 <= (double)len + 1 && bits / 8 >= (double)len - 6);
+    free(packed), free(exact), free(back), free(cost);
+    return len;
+}
+
+static void test_small_inputs(void **state)
+{
+    (void)state;
+    uint8_t b[4] = { 7, 7, 7, 0 };
+    roundtrip(b, 0);
+    roundtrip(b, 1);
+    roundtrip(b, 3);
+    for (int n = 0; n < 300; n++) { /* every length through the first few hundred */
+        uint8_t *p = malloc((size_t)n + 1);
+        for (int i = 0; i < n; i++)
+            p[i] = (uint8_t)(next() % 3 ? (uint32_t)('a' + i % 5) : next() >> 24);
+        roundtrip(p, (size_t)n);
+        free(p);
+    }
+}
+
+static void test_random_does_not_grow_much(void **state)
+{
+    (void)state;
+    size_t n = 20000;
+    uint8_t *p = malloc(n);
+    for (size_t i = 0; i < n; i++)
+        p[i] = (uint8_t)(next() >> 24);
+    size_t len = roundtrip(p, n);
+    printf("  random: %zu -> %zu bytes\n", n, len);
+    assert_true(len < n + n / 50);
+    free(p);
+}
+
+static void test_runs_and_repeats(void **state)
+{
+    (void)state;
+    size_t n = 200000;
+    uint8_t *p = calloc(1, n);
+    size_t len = roundtrip(p, n); /* all zeros: a long run, matches far past NICE */
+    printf("  zeros: %zu -> %zu bytes\n", n, len);
+    assert_true(len < 64);
+    /* a phrase repeated at a distance with edits: matches, repeat distances, literals */
+    const char *phrase = "float n = noise(p * 4.0) + 0.5 * noise(p * 8.0 + t); ";
+    size_t k = strlen(phrase);
+    for (size_t i = 0; i < n; i++) {
+        p[i] = (uint8_t)phrase[i % k];
+        if (next() % 97 == 0)
+            p[i] = (uint8_t)(next() >> 24);
+    }
+    len = roundtrip(p, n);
+    printf("  edited repeats: %zu -> %zu bytes\n", n, len);
+    assert_true(len < n / 8);
+    free(p);
+}
+
+static void test_text(void **state)
+{
+    (void)state;
+    /* the packer's own source: text with structure, like a shader */
+    FILE *f = fopen("editor/pack.c", "rb");
+    assert_non_null(f);
+    static uint8_t buf[1 << 17];
+    size_t n = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    size_t len = roundtrip(buf, n);
+    printf("  editor/pack.c: %zu -> %zu bytes\n", n, len);
+    assert_true(len < n / 3);
+}
+
+static void test_call_filter(void **state)
+{
+    (void)state;
+    size_t n = 5000;
+    uint8_t *p = malloc(n), *q = malloc(n);
+    for (size_t i = 0; i < n; i++)
+        p[i] = (uint8_t)(next() % 4 ? 0xe8 : next() >> 24); /* E8 bytes everywhere, also as operands */
+    memcpy(q, p, n);
+    pack_filter_calls(q, n);
+    assert_true(memcmp(p, q, n) != 0);
+    unpack_unfilter_calls(q, n);
+    assert_memory_equal(p, q, n);
+    /* calls to one function from many places become one repeated operand */
+    memset(p, 0x90, n);
+    for (size_t i = 100; i + 5 < n; i += 50) {
+        uint32_t rel = (uint32_t)(4000 - (i + 5));
+        p[i] = 0xe8;
+        memcpy(p + i + 1, &rel, 4);
+    }
+    memcpy(q, p, n);
+    pack_filter_calls(q, n);
+    for (size_t i = 100; i + 5 < n; i += 50) {
+        uint32_t abs;
+        memcpy(&abs, q + i + 1, 4);
+        assert_int_equal(abs, 4000);
+    }
+    assert_true(roundtrip(q, n) < roundtrip(p, n));
+    free(p), free(q);
+}
+
+/* a minimal PE32 image: headers, .text and .idata, optional relocation and TLS entries */
+static size_t make_pe(uint8_t *f, int relocs, int tls)
+{
+    memset(f, 0, 4096);
+    f[0] = 'M', f[1] = 'Z';
+    f[0x3c] = 0x80;
+    uint8_t *pe = f + 0x80, *opt = pe + 24;
+    memcpy(pe, "PE\0\0", 4);
+    pe[4] = 0x4c, pe[5] = 0x01; /* i386 */
+    pe[6] = 2;                  /* sections */
+    pe[20] = 224;               /* optional header size */
+    opt[0] = 0x0b, opt[1] = 0x01;
+    opt[16] = 0x10, opt[17] = 0x10;              /* entry 0x1010 */
+    opt[28 + 3] = 0x10;                          /* base 0x10000000 */
+    opt[56 + 1] = 0x30;                          /* SizeOfImage 0x3000 */
+    opt[92] = 16;                                /* directories */
+    opt[96 + 8 + 1] = 0x20, opt[96 + 12] = 40;   /* imports at 0x2000 */
+    if (relocs)
+        opt[96 + 40 + 1] = 0x20, opt[96 + 44] = 8;
+    if (tls)
+        opt[96 + 72 + 1] = 0x20, opt[96 + 76] = 24;
+    uint8_t *sec = opt + 224;
+    memcpy(sec, ".text", 5);
+    sec[8 + 1] = 2;             /* VirtualSize 0x200 */
+    sec[12 + 1] = 0x10;         /* VA 0x1000 */
+    sec[16 + 1] = 2;            /* raw 0x200 */
+    sec[20 + 1] = 2;            /* at 0x200 */
+    memcpy(sec + 40, ".idata", 6);
+    sec[48] = 0x40;             /* VirtualSize 0x40 */
+    sec[52 + 1] = 0x20;
+    sec[56 + 1] = 2;
+    sec[60 + 1] = 4;            /* at 0x400 */
+    for (int i = 0; i < 0x200; i++)
+        f[0x200 + i] = (uint8_t)(i < 0x100 ? i : 0);
+    f[0x400] = 0x99;
+    return 0x600;
+}
+
+static void test_pe_reader(void **state)
+{
+    (void)state;
+    static uint8_t f[4096];
+    char err[160];
+    pack_image im;
+    size_t n = make_pe(f, 0, 0);
+    assert_int_equal(pack_load_pe(f, n, &im, err, sizeof err), 0);
+    assert_int_equal(im.pe64, 0);
+    assert_true(im.base == 0x10000000u);
+    assert_int_equal(im.first, 0x1000);
+    assert_int_equal(im.span, 0x3000);
+    assert_int_equal(im.entry, 0x1010);
+    assert_int_equal(im.imports, 0x2000);
+    assert_int_equal(im.text, 0x1000);
+    assert_int_equal(im.text_size, 0x200);
+    assert_int_equal(im.size, 0x1001); /* up to the last non-zero byte, .idata's first */
+    assert_int_equal(im.img[0xff], 0xff);
+    assert_int_equal(im.img[0x1000], 0x99);
+    free(im.img);
+
+    make_pe(f, 1, 0);
+    assert_int_equal(pack_load_pe(f, n, &im, err, sizeof err), -1);
+    assert_non_null(strstr(err, "relocations"));
+    make_pe(f, 0, 1);
+    assert_int_equal(pack_load_pe(f, n, &im, err, sizeof err), -1);
+    assert_non_null(strstr(err, "thread-local"));
+    make_pe(f, 0, 0);
+    assert_int_equal(pack_load_pe(f, 0x420, &im, err, sizeof err), -1); /* cut inside .idata */
+    assert_non_null(strstr(err, "outside"));
+    assert_int_equal(pack_load_pe(f, 0x100, &im, err, sizeof err), -1);
+    f[0] = 'X';
+    assert_int_equal(pack_load_pe(f, n, &im, err, sizeof err), -1);
+    assert_non_null(strstr(err, "MZ"));
+    /* every prefix and every flipped header byte: an answer, never a crash */
+    make_pe(f, 0, 0);
+    for (size_t cut = 0; cut < n; cut += 7)
+        if (!pack_load_pe(f, cut, &im, err, sizeof err))
+            free(im.img);
+    for (size_t i = 0; i < 0x400; i++) {
+        uint8_t keep = f[i];
+        f[i] ^= (uint8_t)(next() >> 24 | 1);
+        if (!pack_load_pe(f, n, &im, err, sizeof err))
+            free(im.img);
+        f[i] = keep;
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_small_inputs),  cmocka_unit_test(test_random_does_not_grow_much),
+        cmocka_unit_test(test_runs_and_repeats), cmocka_unit_test(test_text),
+        cmocka_unit_test(test_call_filter),   cmocka_unit_test(test_pe_reader),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
