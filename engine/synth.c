@@ -12,9 +12,13 @@
  * read and written four at a time through V4 (may_alias keeps that within the rules). */
 typedef float v4 __attribute__((vector_size(16), may_alias));
 typedef int32_t v4i __attribute__((vector_size(16), may_alias));
+typedef float v4u __attribute__((vector_size(16), may_alias, aligned(4)));
 #define V4(p) (*(v4 *)(void *)(p))
+#define V4U(p) (*(v4u *)(void *)(p)) /* at any float's address */
 #define ALIGN __attribute__((aligned(16)))
 #define NOINLINE __attribute__((noinline)) /* where inlining makes the release's code bigger */
+/* on tables: GCC aligns arrays of 32 bytes or more to 32 on x86, padding the release's constants */
+#define PACKED __attribute__((aligned(4)))
 
 /* SYNTH_SMALL picks the release's code: scalar loops where the editor's build has vectors,
  * the same samples in fewer bytes, a few times slower. The release compiles with -Os, which
@@ -27,16 +31,20 @@ typedef int32_t v4i __attribute__((vector_size(16), may_alias));
 #endif
 #endif
 
-static float exp2_(float x) { return m_exp(x * 0.69314718f); }
+NOINLINE static float exp2_(float x) { return m_exp(x * 0.69314718f); }
 /* m_clamp as maxss and minss rather than branches: the same for numbers and bounds not zero */
 static float clamp_(float x, float lo, float hi) { return m_min(m_max(x, lo), hi); }
+static int imin(int a, int b) { return a < b ? a : b; }
+static int imax(int a, int b) { return a > b ? a : b; }
+/* andps: unlike m_abs, 0 for -0, which changes nothing where it is used */
+static float abs1(float x) { return __builtin_fabsf(x); }
 
 /* ---- parameter units ---- */
 
 /* a + b x below MAP_EXP, a e^(b x) from it, and from MAP_EXP0 on 0 at byte 0: the kind follows
  * from the index, which saves a byte (padded to four) per entry and a load. */
 enum { MAP_EXP = 9, MAP_EXP0 = 11 };
-static const struct { float a, b; } maps[] = {
+static const struct { float a, b; } maps[] PACKED = {
     { 0.0f, 1.0f },                      /* 0 whole numbers */
     { 0.0f, 1.0f / 255.0f },             /* 1 0..1 */
     { -128.0f, 1.0f },                   /* 2 semitones */
@@ -52,7 +60,7 @@ static const struct { float a, b; } maps[] = {
     { 0.001f, 0.034538776f },            /* 12 gain: byte 200 is 0 dB, 0.3 dB a byte */
 };
 
-static const uint8_t param_map[SP_COUNT] = {
+static const uint8_t param_map[SP_COUNT] PACKED = {
     [SP_DETUNE] = 3, [SP_SPREAD] = 1, [SP_PW] = 1, [SP_SEMI2] = 2, [SP_FINE2] = 4, [SP_LEVEL2] = 1,
     [SP_TUNE] = 2, [SP_ATTACK] = 11, [SP_DECAY] = 11, [SP_SUSTAIN] = 1, [SP_RELEASE] = 11,
     [SP_MATTACK] = 11, [SP_MDECAY] = 11, [SP_MSUSTAIN] = 1, [SP_MRELEASE] = 11, [SP_CUTOFF] = 9,
@@ -104,8 +112,7 @@ void synth_init(synth *sy, const song *s)
     for (int r = 0; r <= SONG_MASTER; r++)
         for (int p = 0; p < SP_COUNT; p++)
             sy->val[r][p] = derive(p, s->param[r][p]);
-    for (int i = 0; i < s->nplaces; i++) {
-        const song_place *pl = &s->place[i];
+    for (const song_place *pl = s->place; pl < s->place + s->nplaces; pl++) {
         const song_pattern *pat = &s->pattern[pl->pattern];
         for (int j = 0; j < pl->repeat * pat->count; j++) {
             const song_note *n = &s->note[pat->first + j % pat->count];
@@ -113,7 +120,7 @@ void synth_init(synth *sy, const song *s)
             if (start >= s->bars * s->steps || k == SONG_MAX_EVENTS)
                 continue;
             synth_event e = { step_block(s, start), step_block(s, start + n->len), pl->instr,
-                              (uint8_t)m_clamp(n->note + pl->transpose, 0, 127), n->vel };
+                              (uint8_t)imin(imax(n->note + pl->transpose, 0), 127), n->vel };
             for (sy->nevents++; k > 0 && sy->event[k - 1].block > e.block; k--) /* stable insertion */
                 sy->event[k] = sy->event[k - 1];
             sy->event[k] = e;
@@ -137,7 +144,7 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
             v = v ? v : w;
             continue;
         }
-        if (w->instr == e->instr && (count++, !own || w->age < own->age))
+        if (w->ev.instr == e->instr && (count++, !own || w->age < own->age))
             own = w;
         if (!old || w->age < old->age)
             old = w;
@@ -147,48 +154,39 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
         v = own;
     else if (!v)
         v = old;
-    int vi = (int)(v - sy->voice), u = (int)clamp_(c[SP_UNISON], 1, 4);
+    int u = imin(imax((int)c[SP_UNISON], 1), 4); /* (int) of the clamped value, for values >= 0 */
     if (!v->stage[0]) { /* a silent voice starts clean; a stolen one keeps its phases (no click) */
         memset(v, 0, sizeof *v);
+#if !SYNTH_SMALL
+        int vi = (int)(v - sy->voice);
         memset(&sy->fs[0][2 * vi], 0, 8);
         memset(&sy->fs[1][2 * vi], 0, 8);
+#endif
         v->noise = (uint32_t)(sy->next + 1) * 2654435761u | 1u;
         for (int k = 1; k < SYNTH_OSC; k++)
             v->phase[k] = m_fract(k * 0.382f);
     }
-    for (int k = 0; k <= u; k++) { /* u detuned copies of the main oscillator, then the second */
-        float x = u > 1 ? 2.0f * k / (u - 1) - 1.0f : 0.0f, g = 1.0f / m_sqrt((float)u);
-        v->wave[k] = (uint8_t)c[SP_WAVE];
-        v->ratio[k] = exp2_(x * c[SP_DETUNE] * (1.0f / 1200.0f));
-        if (k == u) {
-            v->wave[k] = (uint8_t)c[SP_WAVE2];
-            v->ratio[k] = exp2_((c[SP_SEMI2] + c[SP_FINE2] * 0.01f) * (1.0f / 12.0f));
-            g = c[SP_LEVEL2];
-            x = 0.0f;
+    /* u detuned copies of the main oscillator, then the second */
+    float g = 1.0f / m_sqrt((float)u);
+    for (int k = 0; k <= u; k++) {
+        float x = 0.0f, gk = c[SP_LEVEL2], arg = (c[SP_SEMI2] + c[SP_FINE2] * 0.01f) * (1.0f / 12.0f);
+        int wave = (int)c[SP_WAVE2];
+        if (k < u) {
+            if (u > 1)
+                x = 2.0f * k / (u - 1) - 1.0f;
+            gk = g;
+            arg = x * c[SP_DETUNE] * (1.0f / 1200.0f);
+            wave = (int)c[SP_WAVE];
         }
-        v->gl[k] = g * (1.0f - 0.8f * x * c[SP_SPREAD]);
-        v->gr[k] = g * (1.0f + 0.8f * x * c[SP_SPREAD]);
+        v->wave[k] = (uint8_t)wave;
+        v->ratio[k] = exp2_(arg);
+        v->gl[k] = gk * (1.0f - 0.8f * x * c[SP_SPREAD]);
+        v->gr[k] = gk * (1.0f + 0.8f * x * c[SP_SPREAD]);
     }
     v->nosc = (uint8_t)(u + !!v->wave[u]);
     v->stage[0] = v->stage[1] = 1;
-    v->instr = e->instr;
-    v->note = e->note;
-    v->vel = e->vel * (1.0f / 127.0f);
-    v->off = e->off;
+    v->ev = *e;
     v->age = sy->age++;
-}
-
-/* One envelope, one block on. c: its attack step, decay factor, sustain, release factor. */
-static void env_step(float *l, uint8_t *stage, const float *c)
-{
-    if (*stage == 1 && (*l += c[0]) >= 1.0f) {
-        *l = 1.0f;
-        *stage = 2;
-    }
-    if (*stage == 2)
-        *l = c[2] + (*l - c[2]) * c[1];
-    if (*stage == 3)
-        *l *= c[3];
 }
 
 #if SYNTH_SMALL
@@ -284,22 +282,35 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
 
 /* A voice's block: envelopes, pitch and oscillators into its two lanes, and the lanes'
  * coefficients for lanes_block. */
-NOINLINE static void voice_block(synth *sy, int vi, float time, float (*acc)[4][SYNTH_BLOCK])
+NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4])
 {
-    synth_voice *v = &sy->voice[vi];
-    const float *c = sy->val[v->instr];
-    if (sy->block >= v->off)
-        v->stage[0] = v->stage[1] = 3;
-    float m0 = v->env[1], k[LK_COUNT];
-    k[LK_A0] = v->env[0] * v->vel;
-    env_step(&v->env[0], &v->stage[0], c + SP_ATTACK);
-    env_step(&v->env[1], &v->stage[1], c + SP_MATTACK);
+    int vi = (int)(v - sy->voice);
+    float time = sy->block * (SYNTH_BLOCK / (float)SYNTH_RATE);
+    const float *c = sy->val[v->ev.instr];
+    float vel = v->ev.vel * (1.0f / 127.0f), m0 = v->env[1], k[LK_COUNT];
+    k[LK_A0] = v->env[0] * vel;
+    /* the envelopes, a block on; each: its attack step, decay factor, sustain, release factor */
+    for (int j = 0; j < 2; j++) {
+        const float *e = c + SP_ATTACK + 4 * j;
+        float l = v->env[j];
+        int stage = sy->block >= v->ev.off ? 3 : v->stage[j];
+        if (stage == 1 && (l += e[0]) >= 1.0f) {
+            l = 1.0f;
+            stage = 2;
+        }
+        if (stage == 2)
+            l = e[2] + (l - e[2]) * e[1];
+        if (stage == 3)
+            l *= e[3];
+        v->env[j] = l;
+        v->stage[j] = (uint8_t)stage;
+    }
     if (v->stage[0] == 3 && v->env[0] < 1e-3f) /* faded out: -60 dB */
         v->stage[0] = 0;
-    k[LK_DA] = (v->env[0] * v->vel - k[LK_A0]) * (1.0f / SYNTH_BLOCK);
+    k[LK_DA] = (v->env[0] * vel - k[LK_A0]) * (1.0f / SYNTH_BLOCK);
     float mod = 0.5f * (m0 + v->env[1]);
     float lfo = c[SP_LFOPITCH] + c[SP_LFOCUT] > 0.0f ? m_sin(M_TAU_F * m_fract(c[SP_LFORATE] * time)) : 0.0f;
-    float note = v->note + c[SP_TUNE];
+    float note = v->ev.note + c[SP_TUNE];
     float inc = 1.8539227e-4f * /* Hz of MIDI note 0 over the rate */
                 exp2_((note + c[SP_ENVPITCH] * mod + lfo * c[SP_LFOPITCH] * 0.01f) * (1.0f / 12.0f));
     float t[2][SYNTH_BLOCK] ALIGN = { { 0 } }, drive = c[SP_DRIVE] * 8.0f;
@@ -319,7 +330,7 @@ NOINLINE static void voice_block(synth *sy, int vi, float time, float (*acc)[4][
     /* Zavalishin's topology-preserving SVF (stable at any cutoff and resonance) as the recurrence
      * of its two states, s' = A s + B x; band = (s1 + s1') / 2, low = (s2 + s2') / 2. With the
      * filter off, w = 0 holds the states at 0 and the output is the input. */
-    static const float modes[SYNTH_FILTER_COUNT][3] = { { 1, 0, 0 }, { 0, 0, 0.5f }, { 0, 0.5f, 0 }, { 1, -0.5f, -0.5f } };
+    static const float modes[SYNTH_FILTER_COUNT][3] PACKED = { { 1, 0, 0 }, { 0, 0, 0.5f }, { 0, 0.5f, 0 }, { 1, -0.5f, -0.5f } };
     int mode = (int)c[SP_FILTER] & 3;
     float oct = c[SP_ENVCUT] * mod + c[SP_LFOCUT] * lfo + c[SP_KEYTRACK] * (note - 60.0f) * (1.0f / 12.0f);
     float hz = clamp_(c[SP_CUTOFF] * exp2_(oct), 10.0f, 0.45f * SYNTH_RATE);
@@ -335,26 +346,29 @@ NOINLINE static void voice_block(synth *sy, int vi, float time, float (*acc)[4][
     k[7] = modes[mode][2];
     float pan = clamp_(c[SP_PAN], -1.0f, 1.0f);
     for (int ch = 0; ch < 2; ch++) {
-        float gain = v->stage[0] ? c[SP_GAIN] * m_min(1.0f, ch ? 1.0f + pan : 1.0f - pan) : 0.0f;
-        k[LK_L] = ch ? 0.0f : gain;
-        k[LK_R] = ch ? gain : 0.0f;
+        float gain = v->stage[0] ? c[SP_GAIN] * m_min(1.0f, 1.0f + (ch ? pan : -pan)) : 0.0f;
+        k[LK_L + ch] = gain;
+        k[LK_R - ch] = 0.0f;
         k[LK_DELAY] = gain * 0.5f * c[SP_DELAY];
         k[LK_REVERB] = gain * 0.5f * c[SP_REVERB];
 #if SYNTH_SMALL
         /* the release runs drive, filter and amplitude here, a channel at a time, and adds into
-         * acc[bus][lane & 3] in the order lanes_block adds its vectors' elements: the same sums
+         * acc[frame][lane & 3][bus] in the order lanes_block adds its vectors' elements: the same sums
          * without the lane buffers. Lanes it skips (silent voices) only ever add zeros there. */
-        float *s1 = &sy->fs[0][2 * vi + ch], *s2 = &sy->fs[1][2 * vi + ch];
+        float *fs = v->fs[ch], s1 = fs[0], s2 = fs[1];
+        v4 bus = V4U(k + LK_L);
         for (int i = 0; i < SYNTH_BLOCK; i++) {
-            float x = t[ch][i], p1 = *s1, p2 = *s2;
+            float x = t[ch][i];
             if (drive > 0.0f)
-                x = x * (1.0f + drive) / (1.0f + drive * m_abs(x));
-            *s1 = k[0] * p1 + k[1] * (p2 - x);
-            *s2 = k[2] * p1 + k[3] * p2 + k[4] * x;
-            float y = (k[5] * x + k[6] * (p1 + *s1) + k[7] * (p2 + *s2)) * (k[LK_A0] + (float)(i + 1) * k[LK_DA]);
-            for (int j = 0; j < 4; j++)
-                acc[j][(2 * vi + ch) & 3][i] += y * k[LK_L + j];
+                x = x * (1.0f + drive) / (1.0f + drive * abs1(x));
+            float n1 = k[0] * s1 + k[1] * (s2 - x), n2 = k[2] * s1 + k[3] * s2 + k[4] * x;
+            float y = (k[5] * x + k[6] * (s1 + n1) + k[7] * (s2 + n2)) * (k[LK_A0] + (float)(i + 1) * k[LK_DA]);
+            s1 = n1;
+            s2 = n2;
+            V4(acc[i][(2 * vi + ch) & 3]) += y * bus;
         }
+        fs[0] = s1;
+        fs[1] = s2;
 #else
         for (int j = 0; j < LK_COUNT; j++)
             sy->lk[j][2 * vi + ch] = k[j];
@@ -363,11 +377,9 @@ NOINLINE static void voice_block(synth *sy, int vi, float time, float (*acc)[4][
 }
 
 #if !SYNTH_SMALL
-static float hsum(v4 x) { return (x[0] + x[1]) + (x[2] + x[3]); }
-
 /* All voices at once, a lane per voice channel, so that the filters' chains overlap: filter,
- * amplitude, and the sums into the dry mix and the two sends. */
-static void lanes_block(synth *sy, int lanes, float (*mix)[SYNTH_BLOCK], float *dsend, float *rsend)
+ * amplitude, and the sums into the dry mix and the two sends, by lane & 3. */
+static void lanes_block(synth *sy, int lanes, float (*acc)[4][SYNTH_BLOCK])
 {
     for (int i = 0; i < SYNTH_BLOCK; i++) {
         v4 sl = { 0 }, sr = sl, sd = sl, sv = sl;
@@ -385,28 +397,38 @@ static void lanes_block(synth *sy, int lanes, float (*mix)[SYNTH_BLOCK], float *
             sv += y * K(LK_REVERB);
 #undef K
         }
-        mix[0][i] = hsum(sl);
-        mix[1][i] = hsum(sr);
-        dsend[i] = hsum(sd) + 1e-20f; /* a bias that keeps the effect tails off denormals */
-        rsend[i] = hsum(sv) + 1e-20f;
+        for (int l = 0; l < 4; l++) {
+            acc[0][l][i] = sl[l];
+            acc[1][l][i] = sr[l];
+            acc[2][l][i] = sd[l];
+            acc[3][l][i] = sv[l];
+        }
     }
 }
 #endif
 
 /* ---- one block: automation, notes, voices, effects, limiter ---- */
 
-/* Writes a block into a ring of `size` floats at pos (a multiple of the block), through a
- * two-tap lowpass a x[i] + (1 - a) x[i-1] whose last input is *lp. The ring's first block is
- * mirrored after its end, so that a block read at any offset is contiguous. */
-static void ring_write(float *ring, float *lp, const float *x, int pos, float a, int size)
-{
-    ring[pos] = a * x[0] + (1.0f - a) * *lp;
-    for (int i = 1; i < SYNTH_BLOCK; i++)
-        ring[pos + i] = a * x[i] + (1.0f - a) * x[i - 1];
-    *lp = x[SYNTH_BLOCK - 1];
-    if (!pos)
-        memcpy(ring + size, ring, sizeof(float) * SYNTH_BLOCK);
-}
+/* The effects run a frame at a time in the release (the smallest code) and four frames at a
+ * time in vectors in the editor's build (the fastest), one source with the same operations:
+ * fxv holds FX_N frames, FX_AT reads or writes them at any float's address (for four, the
+ * rings mirror their first four frames after their end), FX_PREV(last, y) is each frame's
+ * predecessor (last: the frames before y), FX_LANE one frame of them. */
+#if SYNTH_SMALL
+typedef float fxv;
+#define FX_N 1
+#define FX_AT(p) (*(p))
+#define FX_SPLAT(x) (x)
+#define FX_PREV(last, y) (last)
+#define FX_LANE(x, f) (x)
+#else
+typedef v4 fxv;
+#define FX_N 4
+#define FX_AT(p) V4U(p)
+#define FX_SPLAT(x) ((v4){ 0 } + (x))
+#define FX_PREV(last, y) __builtin_shuffle(last, y, (v4i){ 3, 4, 5, 6 })
+#define FX_LANE(x, f) ((x)[f])
+#endif
 
 /* the reverb's lines, 25..50 ms, mutually prime; all longer than a block, so that a block
  * reads only what earlier blocks wrote */
@@ -418,83 +440,103 @@ static void render_block(synth *sy)
     const float *mc = sy->val[SONG_MASTER];
     int b = ++sy->block, lanes = 0;
     float step = b * SYNTH_BLOCK / sy->frames_per_step;
-    for (int i = 0; i < s->nauto; i++) { /* the last key passed in each (instr, param) group */
-        const song_auto *k = &s->autom[i], *n = k + 1;
-        int same = i + 1 < s->nauto && n->instr == k->instr && n->param == k->param;
-        if (k->step <= step && !(same && n->step <= step))
-            sy->val[k->instr][k->param] =
-                derive(k->param, k->value + (same ? (n->value - k->value) * (step - k->step) / (n->step - k->step) : 0.0f));
+    for (const song_auto *k = s->autom, *end = k + s->nauto; k < end; k++) { /* the last key passed in each (instr, param) group */
+        const song_auto *n = k + 1;
+        int same = n < end && n->instr == k->instr && n->param == k->param;
+        if (k->step > step || (same && n->step <= step))
+            continue;
+        float d = same ? (n->value - k->value) * (step - k->step) / (n->step - k->step) : 0.0f;
+        sy->val[k->instr][k->param] = derive(k->param, k->value + d);
     }
     for (; sy->next < sy->nevents && sy->event[sy->next].block <= b; sy->next++)
         note_on(sy, &sy->event[sy->next]);
-    float mix[2][SYNTH_BLOCK], send[2][SYNTH_BLOCK], y[SYNTH_REVERB_LINES][SYNTH_BLOCK] ALIGN;
+    /* the voices' sums into left, right, delay and reverb, by lane & 3: in the release by
+     * frame, lane and bus, four buses at a time, in the vector code by bus, lane and frame */
 #if SYNTH_SMALL
-    float acc[4][4][SYNTH_BLOCK]; /* the release's sums: left, right, delay, reverb; by lane & 3 */
-    memset(acc, 0, sizeof acc);
+    float acc[SYNTH_BLOCK][4][4] ALIGN;
+#define ACC(bus, l, i) acc[i][l][bus]
 #else
-    float (*acc)[4][SYNTH_BLOCK] = NULL;
+    float acc[4][4][SYNTH_BLOCK] ALIGN;
+#define ACC(bus, l, i) V4(&acc[bus][l][i])
 #endif
+    memset(acc, 0, sizeof acc);
     for (int i = 0; i < SYNTH_VOICES; i++)
         if (sy->voice[i].stage[0]) {
-            voice_block(sy, i, b * (SYNTH_BLOCK / (float)SYNTH_RATE), acc);
+#if SYNTH_SMALL
+            voice_block(sy, &sy->voice[i], acc);
+#else
+            voice_block(sy, &sy->voice[i], NULL);
+#endif
             lanes = 4 * (i >> 1) + 4; /* lanes 4g..4g+3 hold voices 2g and 2g+1 */
         }
 #if SYNTH_SMALL
-    for (int i = 0; i < SYNTH_BLOCK; i++)
-        for (int j = 0; j < 4; j++) /* as hsum, and the sends' bias as lanes_block's */
-            (j < 2 ? mix[j] : send[j - 2])[i] = (acc[j][0][i] + acc[j][1][i]) + (acc[j][2][i] + acc[j][3][i]) + (j < 2 ? 0.0f : 1e-20f);
     (void)lanes;
 #else
-    lanes_block(sy, lanes, mix, send[0], send[1]);
+    lanes_block(sy, lanes, acc);
 #endif
 
-    /* ping-pong delay: the send enters on the left, each repeat crosses over, darker */
-    int dp = sy->delay_pos, dt = (int)clamp_(mc[SP_DELAY_TIME] * sy->frames_per_step, SYNTH_BLOCK, SYNTH_DELAY_LEN - SYNTH_BLOCK);
-    const float *dl = sy->delay[0] + ((dp - dt) & (SYNTH_DELAY_LEN - 1)), *dr = sy->delay[1] + (dl - sy->delay[0]);
-    for (int i = 0; i < SYNTH_BLOCK; i++) {
-        mix[0][i] += dl[i];
-        mix[1][i] += dr[i];
-        send[0][i] += mc[SP_FEEDBACK] * dr[i];
-        y[0][i] = mc[SP_FEEDBACK] * dl[i];
-    }
-    for (int ch = 0; ch < 2; ch++)
-        ring_write(sy->delay[ch], &sy->delay_lp[ch], ch ? y[0] : send[0], dp, 1.0f - 0.5f * mc[SP_DELAY_DAMP], SYNTH_DELAY_LEN);
-    sy->delay_pos = (dp + SYNTH_BLOCK) & (SYNTH_DELAY_LEN - 1);
-
-    /* reverb: an 8-line feedback delay network, Hadamard mixing, a gain per line for the decay
-     * time and a two-tap lowpass for the damping */
-    int pos = sy->rev_pos;
-    for (int k = 0; k < SYNTH_REVERB_LINES; k++) {
-        const float *z = sy->rev[k] + ((pos - rev_len[k]) & (SYNTH_REVERB_SIZE - 1));
-        /* the gain for the decay time, and 1/sqrt(8) that keeps Hadamard unitary */
-        float g = m_exp(-6.9077553f * rev_len[k] / (m_max(mc[SP_REVERB_TIME], 0.01f) * SYNTH_RATE)) * 0.35355339f;
-        for (int i = 0; i < SYNTH_BLOCK; i++) {
-            y[k][i] = g * z[i];
-            mix[k & 1][i] += 0.2f * z[i]; /* wet energy about the dry's at send 1 */
+    /* the effects' settings: the delay in frames, the damping taps' a, the reverb lines' gains
+     * for the decay time (and 1/sqrt(8), which keeps Hadamard unitary) */
+    int dt = (int)clamp_(mc[SP_DELAY_TIME] * sy->frames_per_step, SYNTH_BLOCK, SYNTH_DELAY_LEN - SYNTH_BLOCK);
+    float g[SYNTH_REVERB_LINES], ad = 1.0f - 0.5f * mc[SP_DELAY_DAMP], ar = 1.0f - 0.5f * mc[SP_REVERB_DAMP];
+    fxv last[2 + SYNTH_REVERB_LINES]; /* each line's last inputs */
+    for (int k = 0; k < SYNTH_REVERB_LINES; k++)
+        g[k] = m_exp(-6.9077553f * rev_len[k] / (m_max(mc[SP_REVERB_TIME], 0.01f) * SYNTH_RATE)) * 0.35355339f;
+    for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++)
+        last[j] = FX_SPLAT(sy->lp[j]);
+    /* the lines are longer than a block, so what a block reads was written by earlier blocks */
+    for (int i = 0; i < SYNTH_BLOCK; i += FX_N) {
+        int at = b * SYNTH_BLOCK + i, back = (at - dt) & (SYNTH_DELAY_LEN - 1);
+        /* the buses: left, right, delay send, reverb send (a bias that keeps the effect tails off
+         * denormals), the lanes in hsum's order; y: what the lines take */
+        fxv x[4], y[2 + SYNTH_REVERB_LINES];
+        for (int j = 0; j < 4; j++)
+            x[j] = (ACC(j, 0, i) + ACC(j, 1, i)) + (ACC(j, 2, i) + ACC(j, 3, i));
+        x[2] += 1e-20f;
+        x[3] += 1e-20f;
+        /* ping-pong delay: the send enters on the left, each repeat crosses over, darker */
+        fxv dl = FX_AT(sy->delay[0] + back), dr = FX_AT(sy->delay[1] + back);
+        x[0] += dl;
+        x[1] += dr;
+        y[0] = x[2] + mc[SP_FEEDBACK] * dr;
+        y[1] = mc[SP_FEEDBACK] * dl;
+        /* reverb: an 8-line feedback delay network, Hadamard mixing, a gain per line for the
+         * decay time and a two-tap lowpass for the damping */
+        for (int k = 0; k < SYNTH_REVERB_LINES; k++) {
+            fxv z = FX_AT(sy->rev[k] + ((at - rev_len[k]) & (SYNTH_REVERB_SIZE - 1)));
+            y[2 + k] = g[k] * z;
+            x[k & 1] += 0.2f * z; /* wet energy about the dry's at send 1 */
+        }
+        for (int h = 1; h < SYNTH_REVERB_LINES; h <<= 1)
+            for (int j = 2; j < 2 + SYNTH_REVERB_LINES; j++)
+                if (!((j - 2) & h)) {
+                    fxv p = y[j], q = y[j + h];
+                    y[j] = p + q;
+                    y[j + h] = p - q;
+                }
+        /* into the lines through a two-tap lowpass a x[i] + (1 - a) x[i-1] */
+        for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++) {
+            int size = j < 2 ? SYNTH_DELAY_LEN : SYNTH_REVERB_SIZE, w = at & (size - 1);
+            float *ring = j < 2 ? sy->delay[j] : sy->rev[j - 2], d = j < 2 ? ad : ar;
+            if (j >= 2)
+                y[j] = j & 2 ? y[j] + x[3] : y[j] - x[3];
+            fxv out = d * y[j] + (1.0f - d) * FX_PREV(last[j], y[j]);
+            FX_AT(ring + w) = out;
+            if (FX_N > 1 && !w) /* the mirror */
+                FX_AT(ring + size) = out;
+            last[j] = y[j];
+        }
+        /* master gain and a peak limiter: instant attack, so no sample passes the threshold, and a
+         * release of about 150 ms */
+        for (int f = 0; f < FX_N; f++) {
+            float l = FX_LANE(x[0], f) * mc[SP_MASTER_GAIN], r = FX_LANE(x[1], f) * mc[SP_MASTER_GAIN];
+            sy->lim_env = m_max(m_max(abs1(l), abs1(r)), m_max(sy->lim_env * 0.99985f, 0.1f));
+            sy->buf[2 * (i + f)] = l * m_min(1.0f, 0.9f / sy->lim_env);
+            sy->buf[2 * (i + f) + 1] = r * m_min(1.0f, 0.9f / sy->lim_env);
         }
     }
-    for (int h = 1; h < SYNTH_REVERB_LINES; h <<= 1)
-        for (int j = 0; j < SYNTH_REVERB_LINES; j++)
-            for (int i = 0; i < SYNTH_BLOCK && !(j & h); i += 4) {
-                v4 p = V4(y[j] + i), q = V4(y[j + h] + i);
-                V4(y[j] + i) = p + q;
-                V4(y[j + h] + i) = p - q;
-            }
-    for (int k = 0; k < SYNTH_REVERB_LINES; k++) {
-        for (int i = 0; i < SYNTH_BLOCK; i++)
-            y[k][i] += k & 2 ? -send[1][i] : send[1][i];
-        ring_write(sy->rev[k], &sy->rev_lp[k], y[k], pos, 1.0f - 0.5f * mc[SP_REVERB_DAMP], SYNTH_REVERB_SIZE);
-    }
-    sy->rev_pos = (pos + SYNTH_BLOCK) & (SYNTH_REVERB_SIZE - 1);
-
-    /* master gain and a peak limiter: instant attack, so no sample passes the threshold, and a
-     * release of about 150 ms */
-    for (int i = 0; i < 2 * SYNTH_BLOCK; i++) {
-        float x = mix[i & 1][i >> 1] * mc[SP_MASTER_GAIN];
-        if (!(i & 1))
-            sy->lim_env = m_max(m_max(m_abs(x), m_abs(mix[1][i >> 1] * mc[SP_MASTER_GAIN])), m_max(sy->lim_env * 0.99985f, 0.1f));
-        sy->buf[i] = x * m_min(1.0f, 0.9f / sy->lim_env);
-    }
+    for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++)
+        sy->lp[j] = FX_LANE(last[j], FX_N - 1);
 }
 
 void synth_render(synth *sy, float *out, int frames)
@@ -502,8 +544,8 @@ void synth_render(synth *sy, float *out, int frames)
     int len = synth_length(sy->song);
     for (int n; frames > 0; out += 2 * n, frames -= n, sy->frame += n) {
         int o = sy->frame % SYNTH_BLOCK;
-        n = m_min(m_min(SYNTH_BLOCK - o, frames), m_max(len - sy->frame, 0));
-        if (!n) { /* past the end */
+        n = imin(imin(SYNTH_BLOCK - o, frames), len - sy->frame);
+        if (n <= 0) { /* past the end */
             memset(out, 0, sizeof(float) * 2 * (size_t)frames);
             n = frames;
             continue;
@@ -518,7 +560,7 @@ void synth_seek(synth *sy, int frame)
 {
     if (frame < sy->frame)
         synth_init(sy, sy->song);
-    int last = m_min(frame, synth_length(sy->song) - 1) / SYNTH_BLOCK;
+    int last = imin(frame, synth_length(sy->song) - 1) / SYNTH_BLOCK;
     while (sy->block < last)
         render_block(sy);
     sy->frame = frame;

@@ -16,7 +16,7 @@
 #define SYNTH_VOICES 32
 #define SYNTH_OSC 5             /* oscillators per voice: up to 4 unison copies and the second one */
 #define SYNTH_DELAY_LEN 65536   /* frames of delay line, a power of two (1.49 s) */
-#define SYNTH_REVERB_LINES 8    /* and two diffusers */
+#define SYNTH_REVERB_LINES 8
 #define SYNTH_REVERB_SIZE 4096  /* floats of each reverb line, a power of two */
 
 typedef struct synth_event {
@@ -25,33 +25,34 @@ typedef struct synth_event {
 } synth_event;
 
 typedef struct synth_voice {
-    int32_t off;                /* block at which the note is released */
+    synth_event ev;             /* the note it plays */
     uint32_t age, noise;
-    uint8_t instr, note, nosc, stage[2];
+    uint8_t nosc, stage[2];
     uint8_t wave[SYNTH_OSC];
-    float vel, env[2];          /* amplitude and modulation envelopes */
+    float env[2];               /* amplitude and modulation envelopes */
     float phase[SYNTH_OSC], ratio[SYNTH_OSC], gl[SYNTH_OSC], gr[SYNTH_OSC];
+    float fs[2][2];             /* filter states by channel, in the release (else in synth.fs) */
 } synth_voice;
 
-/* The whole state: about 900 KiB, 16-byte aligned, so the host keeps it on the heap or in .bss. */
+/* The whole state: about 770 KiB, 16-byte aligned, so the host keeps it on the heap or in .bss. */
 typedef struct synth {
     const song *song;
     int32_t frame;              /* the next frame synth_render writes */
     int32_t block;              /* the block held in buf */
-    int32_t nevents, next, delay_pos, rev_pos;
+    int32_t nevents, next;
     uint32_t age;
     float frames_per_step, lim_env;
-    float delay_lp[2], rev_lp[SYNTH_REVERB_LINES + 2];   /* last inputs of the damping taps */
+    float lp[2 + SYNTH_REVERB_LINES];   /* last inputs of the damping taps: delay, then reverb lines */
     float val[SONG_MAX_INSTR + 1][SP_COUNT];        /* parameters now: units, times as per-block rates */
     float buf[SYNTH_BLOCK * 2];                      /* the current block's output */
     /* a lane per voice channel (voice v: lanes 2v, 2v+1), read four at a time */
     float lane[SYNTH_BLOCK][2 * SYNTH_VOICES] __attribute__((aligned(16)));
     float lk[14][2 * SYNTH_VOICES] __attribute__((aligned(16)));   /* lane coefficients (synth.c) */
-    float fs[2][2 * SYNTH_VOICES] __attribute__((aligned(16)));    /* lane filter states */
+    float fs[2][2 * SYNTH_VOICES] __attribute__((aligned(16)));    /* lane filter states (vector code) */
     synth_voice voice[SYNTH_VOICES];
     synth_event event[SONG_MAX_EVENTS];
-    float delay[2][SYNTH_DELAY_LEN + SYNTH_BLOCK];  /* rings, their first block mirrored at the end */
-    float rev[SYNTH_REVERB_LINES + 2][SYNTH_REVERB_SIZE + SYNTH_BLOCK];
+    float delay[2][SYNTH_DELAY_LEN + 4];    /* rings, their first four frames mirrored at the end */
+    float rev[SYNTH_REVERB_LINES][SYNTH_REVERB_SIZE + 4];
 } synth;
 
 /* Prepares to play s from frame 0. s is borrowed: it must stay unchanged while in use. */
