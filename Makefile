@@ -99,7 +99,7 @@ golden: all $(BUILD)/tests/test_render $(BUILD)/tests/test_synth
 
 # Figures, not pass/fail: milliseconds per frame, seek and compile times (docs/perf.md).
 BENCHES := $(patsubst bench/%.c,$(BUILD)/bench/%,$(wildcard bench/*.c))
-bench: all $(BENCHES)
+bench: export $(BENCHES)
 	@for b in $(BENCHES); do echo "== $$b"; $$b || exit 1; done
 
 clean:

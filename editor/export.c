@@ -809,10 +809,66 @@ static double claim(const pack_image *im, uint8_t *taken, const float *cost, con
     return 0;
 }
 
+static int by_packed(const void *a, const void *b)
+{
+    long pa = ((const struct export_object *)a)->packed, pb = ((const struct export_object *)b)->packed;
+    return (pa < pb) - (pa > pb);
+}
+
 static int by_length(const void *a, const void *b)
 {
     size_t la = strlen(*(char *const *)a), lb = strlen(*(char *const *)b);
     return (la < lb) - (la > lb);
+}
+
+/* the link map's input sections (demo.raw.map), by object: bytes and their packed cost */
+static void by_object(exporter *x, const pack_image *im, const float *cost, export_sizes *s)
+{
+    char path[PATH_MAX + 16], line[PATH_MAX + 128], sec[256] = "";
+    snprintf(path, sizeof path, "%s/demo.raw.map", x->out);
+    FILE *f = fopen(path, "r");
+    while (f && fgets(line, sizeof line, f)) {
+        char a[256], file[PATH_MAX];
+        unsigned long long addr, size;
+        int k;
+        if (sec[0] && sscanf(line, " 0x%llx 0x%llx %4095s", &addr, &size, file) == 3) /* the rest of a long one */
+            snprintf(a, sizeof a, "%s", sec);
+        else if ((k = sscanf(line, " %255s 0x%llx 0x%llx %4095s", a, &addr, &size, file)) == 1 && a[0] == '.') {
+            snprintf(sec, sizeof sec, "%s", a); /* a long name: the rest is on the next line */
+            continue;
+        } else if (k != 4) {
+            sec[0] = 0;
+            continue;
+        }
+        sec[0] = 0;
+        if ((strncmp(a, ".text", 5) && strncmp(a, ".rdata", 6) && strncmp(a, ".data", 5)) || !size ||
+            addr < im->base + im->first || addr + size > im->base + im->first + im->size)
+            continue;
+        /* build/release/obj/win32/engine/synth.o -> engine/synth; libgcc.a(...) -> libgcc */
+        char name[48];
+        const char *o = strstr(file, "/obj/win32/"), *lib = strrchr(file, '/');
+        if (o)
+            snprintf(name, sizeof name, "%.*s", (int)(strlen(o + 11) - 2), o + 11);
+        else if (strstr(file, "frozen."))
+            snprintf(name, sizeof name, "frozen data");
+        else
+            snprintf(name, sizeof name, "%.*s", (int)strcspn(lib ? lib + 1 : file, ".("), lib ? lib + 1 : file);
+        int i = 0;
+        while (i < s->nobj && strcmp(s->obj[i].name, name))
+            i++;
+        if (i == s->nobj) {
+            if (s->nobj == (int)(sizeof s->obj / sizeof s->obj[0]))
+                continue;
+            snprintf(s->obj[s->nobj++].name, sizeof s->obj[0].name, "%s", name);
+        }
+        double bits = 0;
+        for (size_t b = (size_t)(addr - im->base - im->first); b < (size_t)(addr + size - im->base - im->first); b++)
+            bits += cost[b];
+        s->obj[i].linked += (long)size;
+        s->obj[i].packed += lround(bits / 8);
+    }
+    if (f)
+        fclose(f);
 }
 
 /* Packs demo.raw.exe again (as `hotloop pack` did for the build: the same bytes) to see
@@ -865,6 +921,8 @@ static int measure(exporter *x, export_sizes *s)
     s->packed[EXPORT_OTHER] = (long)n - s->packed[EXPORT_CODE] - s->packed[EXPORT_SHADERS] -
                               s->packed[EXPORT_SONG] - s->packed[EXPORT_TRACKS];
     s->stub = s->total - (long)n;
+    by_object(x, &im, cost, s);
+    qsort(s->obj, (size_t)s->nobj, sizeof s->obj[0], by_packed);
     rc = 0;
 done:
     free(f), free(out), free(taken), free(cost), free(by_len), free(im.img);
@@ -909,6 +967,11 @@ static int size_report(exporter *x, size_t shaders_before)
                     "PE headers, imports, engine tables, padding");
         report_line(f, "unpacking stub", 0, s.stub, s.total, "its headers, imports, unpacker, 512-byte section padding");
         fprintf(f, "  %-18s %7ld %7ld  packed by `hotloop pack` (docs/export.md)\n", "total", s.linked, s.total);
+        if (s.nobj)
+            fprintf(f, "code and constants by object (the link map):\n");
+        for (int i = 0; i < s.nobj; i++)
+            fprintf(f, "  %-18s %7ld %7ld  %5.1f%%\n", s.obj[i].name, s.obj[i].linked, s.obj[i].packed,
+                    100.0 * (double)s.obj[i].packed / (double)s.total);
     }
     if (files[1])
         fclose(files[1]);

@@ -24,6 +24,11 @@ typedef struct export_sizes {
     long stub;                    /* demo.exe's own headers, unpacker and imports */
     long raw[EXPORT_PARTS];       /* bytes of each part in demo.raw.exe */
     long packed[EXPORT_PARTS];    /* and what they cost packed (other: headers, imports, tables) */
+    struct export_object {        /* the player's code and constants by object file (its link map) */
+        char name[48];            /* "engine/synth", "scenes/intro", "libgcc" */
+        long linked, packed;
+    } obj[48];
+    int nobj;
 } export_sizes;
 
 /* Runs every step with a progress line on stderr and the size report on stdout.

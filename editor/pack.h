@@ -1,5 +1,5 @@
 /* pack: the export's exe packer. Compresses the linked player's image (engine/unpack.h has
- * the format) into a C array that player/stub_win32.c unpacks at the address the player was
+ * the model, shared with the decoder) into a C array that player/stub_win32.c unpacks at the address the player was
  * linked for, resolves its imports and runs. Also tells where the packed bytes go: the cost
  * of each input byte in bits, so the size report can split the packed file by part. */
 #ifndef HL_PACK_H

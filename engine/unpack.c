@@ -1,70 +1,123 @@
-/* unpack: see unpack.h. Written for bytes of code: it runs once, so speed does not matter. */
+/* unpack: see unpack.h. */
 #include "unpack.h"
 
-typedef struct rc {
-    const uint8_t *in;
-    uint32_t range, code;
-} rc;
-
-static int bit(rc *r, uint16_t *p)
+/* 1 / (1 + e^-(d / 256)) in 12 bits, interpolated from 33 points */
+static int squash(int d)
 {
-    uint32_t bound = (r->range >> UNPACK_PROB_BITS) * *p;
-    int b = r->code >= bound;
-    if (b) {
-        r->range -= bound;
-        r->code -= bound;
-        *p -= *p >> UNPACK_MOVE_BITS;
-    } else {
-        r->range = bound;
-        *p += ((1u << UNPACK_PROB_BITS) - *p) >> UNPACK_MOVE_BITS;
-    }
-    while (r->range < UNPACK_TOP) {
-        r->range <<= 8;
-        r->code = r->code << 8 | *r->in++;
-    }
-    return b;
+    static const int16_t t[33] = { 1,    2,    3,    6,    10,   16,   27,   45,   73,   120,  194,
+                                   310,  488,  747,  1101, 1546, 2047, 2549, 2994, 3348, 3607, 3785,
+                                   3901, 3975, 4024, 4050, 4068, 4079, 4085, 4089, 4092, 4093, 4094 };
+    if (d > 2047)
+        return 4095;
+    if (d < -2047)
+        return 1;
+    int w = d & 127, i = (d >> 7) + 16;
+    return (t[i] * (128 - w) + t[i + 1] * w + 64) >> 7;
 }
 
-/* a number >= 1: its bits after the leading one, each after a "one more" flag */
-static unsigned number(rc *r, uint16_t *p)
+void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits)
 {
-    unsigned v = 1;
-    for (unsigned i = 0, c; bit(r, p + 2 * (c = unpack_gamma_ctx(v, i))); i++)
-        v = 2 * v + (unsigned)bit(r, p + 2 * c + 1);
-    return v;
+    m->t = tables;
+    m->bits = bits;
+    m->hist[0] = m->hist[1] = 0;
+    m->c = 1;
+    for (int i = 0; i < 256; i++)
+        for (int k = 0; k < UNPACK_MODELS; k++)
+            m->w[i][k] = m->w2[i][k] = 1 << 14;
+    /* stretch: squash's inverse, ln(p / (1 - p)) */
+    int pi = 0;
+    for (int x = -2047; x <= 2047; x++)
+        for (int v = squash(x); pi <= v; pi++)
+            m->stretch[pi] = (int16_t)x;
+    for (; pi < 4096; pi++)
+        m->stretch[pi] = 2047;
+    unpack_update(m, -1);
 }
 
-void unpack(unpack_state *st, const uint8_t *in, uint8_t *out, size_t n)
+/* a slot's probability of a 1, 12 bits */
+static int prob(uint16_t s) { return (s >> 4) ^ 0x800; }
+
+int unpack_predict(unpack_model *m)
 {
-    uint16_t *p = st->p;
-    for (int i = 0; i < UNPACK_P_COUNT; i++)
-        p[i] = 1u << (UNPACK_PROB_BITS - 1);
-    rc r = { in, 0xffffffffu, 0 };
-    for (int i = 0; i < 4; i++)
-        r.code = r.code << 8 | *r.in++;
-    size_t pos = 0, dist = 1;
-    unsigned state = 0;
-    while (pos < n) {
-        if (!bit(&r, p + UNPACK_P_MATCH + state)) {
-            uint16_t *t = p + UNPACK_P_LIT + (pos ? out[pos - 1] >> (8 - UNPACK_LC) : 0) * 768;
-            int matching = state & 1;
-            unsigned c = 1, m = matching ? out[pos - dist] : 0;
-            for (int i = 7; i >= 0; i--) {
-                unsigned mb = m >> i & 1, b = (unsigned)bit(&r, t + unpack_lit_model(c, matching, mb));
-                c = 2 * c + b;
-                matching &= b == mb;
-            }
-            out[pos++] = (uint8_t)c;
-            state = state * 2 & UNPACK_STATE_MASK;
-        } else {
-            int rep = bit(&r, p + UNPACK_P_REP + state);
-            if (!rep)
-                dist = number(&r, p + UNPACK_P_DIST);
-            size_t len = number(&r, p + UNPACK_P_LEN + 2 * UNPACK_GAMMA * rep) + 1;
-            for (; len-- && pos < n; pos++)
-                out[pos] = out[pos - dist];
-            state = (state * 2 + 1) & UNPACK_STATE_MASK;
+    int32_t dot = 0, dot2 = 0;
+    const int32_t *w2 = m->w2[m->hist[0] & 0xff];
+    for (int k = 0; k < UNPACK_MODELS; k++) {
+        uint32_t h = (m->ctx[k] + (uint32_t)m->c * 0x2f0b4a27u) * 0x9e3779b1u;
+        m->slot[k] = (uint32_t)k << m->bits | h >> (32 - m->bits);
+        m->st[k] = m->stretch[prob(m->t[m->slot[k]])];
+        dot += m->w[m->c][k] * m->st[k] >> 8;
+        dot2 += w2[k] * m->st[k] >> 8;
+    }
+    /* two mixers, by the byte so far and by the byte before: each learns on its own
+     * prediction, and the coder gets their mean in the logistic domain */
+    m->p1 = squash(dot >> 8);
+    m->p2 = squash(dot2 >> 8);
+    int p = squash((dot + dot2) >> 9);
+    return m->p = p < 1 ? 1 : p > 4095 ? 4095 : p;
+}
+
+static int32_t clamp_w(int32_t w) { return w < -(1 << 20) ? -(1 << 20) : w > 1 << 20 ? 1 << 20 : w; }
+
+/* bit -1: no bit, just the contexts of the first byte */
+void unpack_update(unpack_model *m, int bit)
+{
+    if (bit >= 0) {
+        int err = (bit << 12) - m->p1, err2 = (bit << 12) - m->p2;
+        int32_t *w1 = m->w[m->c], *w2 = m->w2[m->hist[0] & 0xff];
+        for (int k = 0; k < UNPACK_MODELS; k++) {
+            /* bounded, so the products above stay in 32 bits */
+            w1[k] = clamp_w(w1[k] + (m->st[k] * err >> UNPACK_MIX_SHIFT));
+            w2[k] = clamp_w(w2[k] + (m->st[k] * err2 >> UNPACK_MIX_SHIFT));
+            uint16_t *s = &m->t[m->slot[k]];
+            int n = *s & 15, p = prob(*s);
+            p += ((bit ? 4095 : 0) - p) * 2 / (2 * n + 3);
+            *s = (uint16_t)((p ^ 0x800) << 4 | (n + (n < UNPACK_LIMIT)));
         }
+        m->c = 2 * m->c + bit;
+        if (m->c < 256)
+            return;
+        m->hist[1] = m->hist[1] << 8 | m->hist[0] >> 24;
+        m->hist[0] = m->hist[0] << 8 | (uint8_t)m->c;
+        m->c = 1;
+    }
+    /* the contexts: orders 0, 1, 2, 3, 4 and 6; and sparse ones: byte 2, bytes 1 and 3,
+     * bytes 3 and 4, bytes 5 to 8 (operands and strides of x86 code and of tables) */
+    uint32_t h0 = m->hist[0], h1 = m->hist[1];
+    m->ctx[0] = 0;
+    m->ctx[1] = (h0 & 0xff) + 0x100;
+    m->ctx[2] = (h0 & 0xffff) * 0x9e3779b1u + 2;
+    m->ctx[3] = (h0 & 0xffffff) * 0x85ebca6bu + 3;
+    m->ctx[4] = h0 * 0xc2b2ae35u + 4;
+    m->ctx[5] = ((h1 & 0xffff) * 0x27d4eb2fu ^ h0) * 0x165667b1u + 5;
+    m->ctx[6] = (h0 & 0xff00) * 0x9e3779b1u + 6;
+    m->ctx[7] = (h0 & 0xff00ff) * 0x85ebca6bu + 7;
+    m->ctx[8] = (h0 & 0xffff0000u) * 0x2545f491u + 8;
+    m->ctx[9] = h1 * 0x68e31da4u + 9;
+}
+
+void unpack(unpack_model *m, const uint8_t *in, uint8_t *out, size_t n)
+{
+    uint32_t lo = 0, hi = 0xffffffffu, x = 0;
+    for (int i = 0; i < 4; i++)
+        x = x << 8 | *in++;
+    for (size_t i = 0; i < n; i++) {
+        int c = 0;
+        for (int b = 0; b < 8; b++) {
+            uint32_t mid = lo + ((hi - lo) >> 12) * (uint32_t)unpack_predict(m);
+            int bit = x <= mid;
+            if (bit)
+                hi = mid;
+            else
+                lo = mid + 1;
+            unpack_update(m, bit);
+            c = 2 * c + bit;
+            while (!((lo ^ hi) & 0xff000000u)) {
+                lo <<= 8;
+                hi = hi << 8 | 255;
+                x = x << 8 | *in++;
+            }
+        }
+        out[i] = (uint8_t)c;
     }
 }
 

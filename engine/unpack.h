@@ -1,49 +1,63 @@
 /* unpack: the release's decompressor. The packed player (player/stub_win32.c) carries the
- * real one compressed by editor/pack.c: LZ77 with a binary range coder and adaptive bit
- * models (the scheme of LZMA, smaller: one repeated distance, interleaved Elias-gamma
- * numbers), and an x86 call filter. Freestanding:
- * no C library, no allocation (the models live in the caller's unpack_state). */
+ * real one compressed by editor/pack.c with the model below, after an x86 call filter.
+ *
+ * The model mixes contexts, bit by bit, as the demoscene's packers do: ten context
+ * models (the previous 0, 1, 2, 3, 4 and 6 bytes, and four sparse ones for the operands of
+ * x86 code and the strides of tables) each predict the next bit from a table of adaptive
+ * probabilities, and two mixers (weights chosen by the byte's bits so far and by the byte
+ * before, learned as they go) join their predictions in the logistic domain; a binary
+ * arithmetic coder then spends -log2 p bits on each bit.
+ * Encoder and decoder run this one model, so it is written once, here. All integer: every
+ * build predicts the same. Freestanding: no C library, no allocation (the tables are the
+ * caller's zeroed memory). */
 #ifndef HL_UNPACK_H
 #define HL_UNPACK_H
 
 #include <stddef.h>
 #include <stdint.h>
 
-/* bit model layout, shared with the encoder */
-#define UNPACK_LC 5                   /* literals in the context of the previous byte's top 5 bits */
-#define UNPACK_LIT_CTX (1 << UNPACK_LC)
-#define UNPACK_GAMMA 64         /* contexts of one gamma-coded number (pairs of models each) */
-#define UNPACK_HISTORY 3              /* match flags in the context of the last 3 steps' kinds */
-#define UNPACK_STATE_MASK ((1u << UNPACK_HISTORY) - 1)
-enum {
-    UNPACK_P_MATCH = 0,                                    /* [8]: literal 0, match 1, last in bit 0 */
-    UNPACK_P_REP = UNPACK_P_MATCH + (1 << UNPACK_HISTORY), /* [8] */
-    UNPACK_P_LIT = UNPACK_P_REP + (1 << UNPACK_HISTORY), /* [ctx][768] bit trees, below */
-    UNPACK_P_DIST = UNPACK_P_LIT + UNPACK_LIT_CTX * 768, /* [64][2] */
-    UNPACK_P_LEN = UNPACK_P_DIST + 2 * UNPACK_GAMMA,     /* [2][64][2]: after a new distance, a repeat */
-    UNPACK_P_COUNT = UNPACK_P_LEN + 4 * UNPACK_GAMMA,
-};
-#define UNPACK_PROB_BITS 11
-#define UNPACK_MOVE_BITS 5
-#define UNPACK_TOP (1u << 24)
+#define UNPACK_MODELS 10
+/* Slots per model: 2^bits, at least 16 per byte to code (a slot per (context, bit) seen,
+ * hashed, and room against collisions), 2^22 at most: 80 MiB of tables for the demo. */
+static inline unsigned unpack_table_bits(size_t n)
+{
+    unsigned b = 12;
+    while (b < 22 && ((size_t)1 << b) < 16 * n)
+        b++;
+    return b;
+}
+#define UNPACK_TABLE_BYTES(bits) ((size_t)UNPACK_MODELS * 2 << (bits))
+#define UNPACK_MIX_SHIFT 10     /* the mixer's learning rate: error * input >> this */
+#define UNPACK_LIMIT 5          /* a slot adapts by 1 / (n + 1.5) after n bits, n up to this */
 
-typedef struct unpack_state {
-    uint16_t p[UNPACK_P_COUNT];
-} unpack_state;
+typedef struct unpack_model {
+    uint16_t *t;                   /* slots: probability << 4 | count, 0 meaning 1/2 and none */
+    uint32_t bits;                 /* unpack_table_bits */
+    uint32_t hist[2];              /* the last 8 bytes, newest in the low byte of hist[0] */
+    uint32_t ctx[UNPACK_MODELS];   /* each model's context hash for this byte */
+    uint32_t slot[UNPACK_MODELS];  /* the slots of the bit being coded */
+    int32_t st[UNPACK_MODELS];     /* their predictions, stretched */
+    int32_t w[256][UNPACK_MODELS]; /* mixer weights (16.16) by the byte's bits so far */
+    int32_t w2[256][UNPACK_MODELS]; /* and by the byte before */
+    int32_t c;                     /* the byte's bits so far, after a leading 1 */
+    int32_t p, p1, p2;             /* the last prediction, P(1) in 12 bits, and each mixer's */
+    int16_t stretch[4096];
+} unpack_model;
 
-/* Decompresses exactly n bytes from in into out. The input is trusted (made by the export). */
-void unpack(unpack_state *st, const uint8_t *in, uint8_t *out, size_t n);
+/* tables: UNPACK_TABLE_BYTES(bits) of zeroed memory, bits = unpack_table_bits(bytes to code) */
+void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits);
+/* P(next bit = 1) in 1..4095 */
+int unpack_predict(unpack_model *m);
+/* learns the bit just predicted */
+void unpack_update(unpack_model *m, int bit);
+
+/* Decompresses exactly n bytes from in into out; the input is trusted (made by the
+ * export), and read no further than its end. */
+void unpack(unpack_model *m, const uint8_t *in, uint8_t *out, size_t n);
 
 /* The x86 call filter: the 32-bit operands after E8 bytes in [p, p + n) hold absolute
  * targets (position + 5 + offset) where the code has relative ones, which repeat more. */
 void unpack_unfilter_calls(uint8_t *p, size_t n);
-
-/* A literal's bits: a tree of 256 models; right after a match, while its bits agree with
- * the byte at the match's distance, one of two other trees by that byte's bit. */
-static inline unsigned unpack_lit_model(unsigned c, int matching, unsigned match_bit)
-{
-    return matching ? 256 + 256 * match_bit + c : c;
-}
 
 /* What a packed player carries (written by `hotloop pack`): its image from the first
  * section on, to be unpacked at base + first into span bytes of memory reserved at base. */
@@ -55,8 +69,5 @@ typedef struct unpack_image {
 } unpack_image;
 extern const unpack_image unpack_info;
 extern const uint8_t unpack_data[];
-
-/* The context of a gamma-coded number after `steps` steps with the value v so far. */
-static inline unsigned unpack_gamma_ctx(unsigned v, unsigned steps) { return v < 32 ? v : 32 + (steps & 31); }
 
 #endif

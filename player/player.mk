@@ -38,7 +38,8 @@ $(RELEASE)/frozen.win32.o: $(RELEASE)/frozen.c engine/frozen.h
 	$(WIN_CC) $(WIN_CFLAGS) -c $< -o $@
 
 $(RELEASE)/demo.raw.exe: $(WIN_OBJ) $(RELEASE)/frozen.win32.o
-	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,--image-base,$(PACK_BASE_WIN32) -o $@ $^ $(WIN_LIBS)
+	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,--image-base,$(PACK_BASE_WIN32) -Wl,-Map,$(@:.exe=.map) \
+	    -o $@ $^ $(WIN_LIBS)
 
 $(RELEASE)/packed.win32.c: $(RELEASE)/demo.raw.exe
 	$(PACKER) pack $< $@

@@ -16,15 +16,19 @@ static void die(const char *what, const char *name)
     ExitProcess(1);
 }
 
-/* the models live on the stack: without a .bss the headers fit in 512 bytes */
+/* the model lives on the stack: without a .bss the headers fit in 512 bytes */
 void entry(void)
 {
-    unpack_state models;
+    unpack_model model;
     const unpack_image *u = &unpack_info;
     uint8_t *b = VirtualAlloc((void *)u->base, u->span, MEM_RESERVE | MEM_COMMIT, PAGE_EXECUTE_READWRITE);
-    if (b != (uint8_t *)u->base)
-        die("cannot have the demo's memory", "");
-    unpack(&models, unpack_data, b + u->first, u->size);
+    unsigned bits = unpack_table_bits(u->size);
+    uint16_t *tables = VirtualAlloc(NULL, UNPACK_TABLE_BYTES(bits), MEM_RESERVE | MEM_COMMIT, PAGE_READWRITE);
+    if (b != (uint8_t *)u->base || !tables)
+        die("cannot have the memory to unpack the demo", "");
+    unpack_model_init(&model, tables, bits);
+    unpack(&model, unpack_data, b + u->first, u->size);
+    VirtualFree(tables, 0, MEM_RELEASE);
     unpack_unfilter_calls(b + u->text, u->text_size);
     for (IMAGE_IMPORT_DESCRIPTOR *d = (IMAGE_IMPORT_DESCRIPTOR *)(b + u->imports); d->Name; d++) {
         const char *dll = (const char *)b + d->Name;

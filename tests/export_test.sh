@@ -31,6 +31,7 @@ if [ -f "$rel/demo.exe" ] && [ -x "$rel/demo" ]; then ok "export writes demo.exe
     bad "export writes demo.exe and demo (exit $rc)" "$out"; finish; fi
 grep -q '^\[6/6\]' <<<"$out" && grep -q 'code (.text)' <<<"$out" && grep -q '^  shaders ' <<<"$out" &&
     grep -q '^  song ' <<<"$out" && grep -q '^  params and tracks ' <<<"$out" &&
+    grep -q '^code and constants by object' <<<"$out" && grep -q '^  engine/synth ' <<<"$out" &&
     ok "progress per step and a size report" || bad "progress per step and a size report" "$out"
 size=$(stat -c %s "$rel/demo.exe")
 reported=$(sed -n 's/^demo.exe: \([0-9]*\) bytes.*/\1/p' <<<"$out")
@@ -140,6 +141,14 @@ for t in 20 120; do
         best=$(differ "$tmp/shot.png" "$tmp/f$t/frame_00000.png")
         [ -n "$best" ] && [ "$best" -le 230 ] && break
     done
+    # the audio check below wants two seconds of sound: the picture may match sooner
+    if [ "$first" = 1 ]; then
+        for _ in $(seq 40); do
+            [ "$(stat -c %s "$tmp/cap.wav" 2>/dev/null || echo 0)" -gt $((44 + 44100 * 4 * 2)) ] && break
+            kill -0 "$wine_pid" 2>/dev/null || break
+            sleep 0.5
+        done
+    fi
     kill "$wine_pid" 2>/dev/null
     wait "$wine_pid" 2>/dev/null
     wine_pid=""

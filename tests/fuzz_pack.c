@@ -17,8 +17,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!(exact = malloc(len)))
         abort();
     memcpy(exact, packed, len);
-    static unpack_state st;
-    unpack(&st, exact, back, size);
+    static unpack_model m;
+    uint16_t *tables = calloc(1, UNPACK_TABLE_BYTES(unpack_table_bits(size)));
+    if (!tables)
+        abort();
+    unpack_model_init(&m, tables, unpack_table_bits(size));
+    unpack(&m, exact, back, size);
+    free(tables);
     if (memcmp(back, data, size))
         abort();
     memcpy(filtered, data, size);

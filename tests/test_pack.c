@@ -27,16 +27,20 @@ static size_t roundtrip(const uint8_t *in, size_t n)
     /* an exact-size copy: under ASan a read past the end is an error */
     uint8_t *exact = malloc(len), *back = malloc(n + 1);
     memcpy(exact, packed, len);
-    static unpack_state st;
-    unpack(&st, exact, back, n);
+    static unpack_model m;
+    uint16_t *tables = calloc(1, UNPACK_TABLE_BYTES(unpack_table_bits(n))); /* fresh zero pages: only those touched cost */
+    assert_non_null(tables);
+    unpack_model_init(&m, tables, unpack_table_bits(n));
+    unpack(&m, exact, back, n);
+    free(tables);
     assert_memory_equal(back, in, n);
     double bits = 0;
     for (size_t i = 0; i < n; i++) {
         assert_true(cost[i] >= 0);
         bits += cost[i];
     }
-    /* the range coder spends what the models' prices say, give or take its last bytes */
-    assert_true(bits / 8 <= (double)len + 1 && bits / 8 >= (double)len - 6);
+    /* the coder spends what the model's predictions say, give or take its last bytes */
+    assert_true(bits / 8 <= (double)len + 1 && bits / 8 >= (double)len - 8 - (double)len / 200);
     free(packed), free(exact), free(back), free(cost);
     return len;
 }
@@ -66,7 +70,7 @@ static void test_random_does_not_grow_much(void **state)
         p[i] = (uint8_t)(next() >> 24);
     size_t len = roundtrip(p, n);
     printf("  random: %zu -> %zu bytes\n", n, len);
-    assert_true(len < n + n / 50);
+    assert_true(len < n + n / 25); /* mixing ten guesses at noise costs a little */
     free(p);
 }
 
@@ -75,10 +79,10 @@ static void test_runs_and_repeats(void **state)
     (void)state;
     size_t n = 200000;
     uint8_t *p = calloc(1, n);
-    size_t len = roundtrip(p, n); /* all zeros: a long run, matches far past NICE */
+    size_t len = roundtrip(p, n); /* all zeros: predicted ever more surely */
     printf("  zeros: %zu -> %zu bytes\n", n, len);
-    assert_true(len < 64);
-    /* a phrase repeated at a distance with edits: matches, repeat distances, literals */
+    assert_true(len < 200);
+    /* a phrase repeated with edits: long contexts learn it, the short ones recover after an edit */
     const char *phrase = "float n = noise(p * 4.0) + 0.5 * noise(p * 8.0 + t); ";
     size_t k = strlen(phrase);
     for (size_t i = 0; i < n; i++) {
