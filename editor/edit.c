@@ -191,21 +191,31 @@ static void keys(editor *e)
             key(e, k, mods, repeat);
 }
 
-/* the song changed on disk: stop the sound (it reads the samples), reload, and let
- * the next frame start it again where the playhead is */
+/* the song changed on disk: parse it now (errors show at once, the old song stays) and
+ * render it in the background while the old one plays on; new_song swaps it in */
 static int song_changed(void *user, const char *path, double *ms)
 {
     editor *e = user;
     if (strcmp(path, e->song_path))
         return -1;
+    double t0 = clock_ms();
+    int errors = soundtrack_reload_async(&e->st, path);
+    *ms = clock_ms() - t0;
+    return errors;
+}
+
+/* a background render has finished: stop the sound (it reads the samples), swap, and
+ * let the audio logic start it again where the playhead is */
+static void new_song(editor *e)
+{
+    if (!soundtrack_ready(&e->st))
+        return;
     if (e->au && e->au_on) {
         audio_stop(e->au);
         e->au_on = 0;
     }
-    double t0 = clock_ms();
-    int errors = e->st.samples ? soundtrack_reload(&e->st, path) : (soundtrack_load(&e->st, path) ? 1 : 0);
-    *ms = clock_ms() - t0;
-    return errors;
+    if (soundtrack_swap(&e->st))
+        fprintf(stderr, "hotloop: song %s rendered in %.0f ms, now playing\n", e->song_path, e->st.render_ms);
 }
 
 static void open_song(editor *e, const char *root, const project *p)
@@ -361,6 +371,7 @@ static int start(editor *e, const edit_opts *o)
 static void advance(editor *e, double dt)
 {
     timeline *tl = &e->tl;
+    new_song(e);
     int want = e->au && e->st.samples && tl->playing && tl->speed == 1.0 && !e->pn.scrubbing;
     if (!want) {
         if (e->au_on) {

@@ -1,4 +1,6 @@
 /* soundtrack: the song, parsed from the project and rendered to memory. */
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,8 +11,9 @@
 #include "soundtrack.h"
 #include "synth.h"
 
-/* renders the whole song; the synth state (about 1 MiB) lives on the heap */
-static float *render(const song *s, int *frames)
+/* renders the whole song, in one-second pieces so that *cancel (if given) can stop it;
+ * the synth state (about 1 MiB) lives on the heap */
+static float *render(const song *s, int *frames, const atomic_int *cancel)
 {
     synth *sy = malloc(sizeof *sy);
     int n = synth_length(s);
@@ -21,30 +24,48 @@ static float *render(const song *s, int *frames)
         return NULL;
     }
     synth_init(sy, s);
-    synth_render(sy, buf, n);
+    for (int at = 0; at < n; at += SYNTH_RATE) {
+        if (cancel && atomic_load(cancel)) {
+            free(sy);
+            free(buf);
+            return NULL;
+        }
+        synth_render(sy, buf + 2 * (size_t)at, n - at < SYNTH_RATE ? n - at : SYNTH_RATE);
+    }
     free(sy);
     *frames = n;
     return buf;
 }
 
-static int parse_and_render(soundtrack *out, const char *path)
+/* reads and parses path into a new song (malloc'd), or NULL with the errors in *errors */
+static song *parse(const char *path, int *errors)
 {
     size_t len;
     char *text = fsio_read(NULL, path, &len);
     if (!text) {
         diag_error(path, 0, "cannot read the song");
-        return 1;
+        *errors = 1;
+        return NULL;
     }
     song *s = malloc(sizeof *s); /* a song is a few hundred KiB of fixed arrays */
-    int errors = s ? song_parse(s, path, text, len) : 1;
+    *errors = s ? song_parse(s, path, text, len) : 1;
     free(text);
-    if (errors) {
+    if (*errors) {
         free(s);
-        return errors;
+        return NULL;
     }
+    return s;
+}
+
+static int parse_and_render(soundtrack *out, const char *path)
+{
+    int errors;
+    song *s = parse(path, &errors);
+    if (!s)
+        return errors;
     double t0 = clock_ms();
     int frames = 0;
-    float *samples = render(s, &frames);
+    float *samples = render(s, &frames, NULL);
     if (!samples) {
         diag_error(path, 0, "out of memory rendering the song");
         free(s);
@@ -56,6 +77,87 @@ static int parse_and_render(soundtrack *out, const char *path)
     out->frames = frames;
     out->render_ms = clock_ms() - t0;
     return 0;
+}
+
+struct soundtrack_job {
+    pthread_t thread;
+    song *song;
+    float *samples;     /* NULL when out of memory or cancelled */
+    int frames;
+    double ms;
+    atomic_int done, cancel;
+    int threaded;       /* else it ran on the caller's thread */
+    char path[512];
+};
+
+static void *job_run(void *arg)
+{
+    soundtrack_job *j = arg;
+    double t0 = clock_ms();
+    j->samples = render(j->song, &j->frames, &j->cancel);
+    j->ms = clock_ms() - t0;
+    atomic_store(&j->done, 1);
+    return NULL;
+}
+
+static void job_drop(soundtrack *st)
+{
+    if (!st->job)
+        return;
+    atomic_store(&st->job->cancel, 1);
+    if (st->job->threaded)
+        pthread_join(st->job->thread, NULL);
+    free(st->job->samples);
+    free(st->job->song);
+    free(st->job);
+    st->job = NULL;
+}
+
+int soundtrack_reload_async(soundtrack *st, const char *path)
+{
+    int errors;
+    song *s = parse(path, &errors);
+    if (!s)
+        return errors;
+    job_drop(st);
+    soundtrack_job *j = calloc(1, sizeof *j);
+    if (!j) {
+        free(s);
+        return 1;
+    }
+    j->song = s;
+    snprintf(j->path, sizeof j->path, "%s", path);
+    j->threaded = pthread_create(&j->thread, NULL, job_run, j) == 0;
+    if (!j->threaded) /* no thread to be had: render here, as soundtrack_reload does */
+        job_run(j);
+    st->job = j;
+    return 0;
+}
+
+int soundtrack_ready(const soundtrack *st) { return st->job && atomic_load(&st->job->done); }
+
+int soundtrack_swap(soundtrack *st)
+{
+    soundtrack_job *j = st->job;
+    if (!j || !atomic_load(&j->done))
+        return 0;
+    if (j->threaded)
+        pthread_join(j->thread, NULL);
+    st->job = NULL;
+    if (!j->samples) {
+        diag_error(j->path, 0, "out of memory rendering the song");
+        free(j->song);
+        free(j);
+        return 0;
+    }
+    free(st->samples);
+    st->song = *j->song;
+    st->samples = j->samples;
+    st->frames = j->frames;
+    st->render_ms = j->ms;
+    free(j->song);
+    free(j);
+    return 1;
 }
 
 int soundtrack_load(soundtrack *st, const char *path)
@@ -92,6 +194,7 @@ double soundtrack_seconds(const soundtrack *st) { return (double)st->frames / SY
 
 void soundtrack_free(soundtrack *st)
 {
+    job_drop(st);
     free(st->samples);
     memset(st, 0, sizeof *st);
 }

@@ -7,11 +7,14 @@
 
 #include "song.h"
 
+typedef struct soundtrack_job soundtrack_job;
+
 typedef struct soundtrack {
     song song;
     float *samples;     /* interleaved stereo at SYNTH_RATE */
     int frames;
     double render_ms;   /* how long the last render took */
+    soundtrack_job *job;  /* a render in the background (soundtrack_reload_async) */
 } soundtrack;
 
 /* parses and renders path; 0 on success, else the errors went to diag and *st is empty */
@@ -19,9 +22,20 @@ int soundtrack_load(soundtrack *st, const char *path);
 /* re-reads path: on success the new song and samples replace the old, on errors the
  * old stay; returns the number of errors */
 int soundtrack_reload(soundtrack *st, const char *path);
+/* The editor's reload: parses path at once (errors: reported, nothing changes, the count
+ * returned) and renders the new song on a thread of its own while the old one keeps
+ * playing; a render still running for an earlier save is dropped. */
+int soundtrack_reload_async(soundtrack *st, const char *path);
+/* 1 when a background render has finished: soundtrack_swap will not wait */
+int soundtrack_ready(const soundtrack *st);
+/* puts the finished render in place of the song and samples (call it with nothing
+ * reading st, the sound stopped); 1 if it did, 0 if there was none to put */
+int soundtrack_swap(soundtrack *st);
+
 /* copies frames [first, first + n) as interleaved stereo, silence outside the song */
 void soundtrack_read(const soundtrack *st, int first, float *out, int n);
 double soundtrack_seconds(const soundtrack *st);
+/* frees it all, waiting for (and dropping) a background render */
 void soundtrack_free(soundtrack *st);
 
 /* writes frames [first, first + n) as a 16-bit stereo WAV; 0 or -1 (reported) */

@@ -142,6 +142,9 @@ if wait_for "$tmp/e0.log" 'editing'; then
     cp scenes/song.txt "$tmp/p/scenes/song.txt.new" && mv "$tmp/p/scenes/song.txt.new" "$tmp/p/scenes/song.txt"
     wait_for "$tmp/e0.log" 'reload .*scenes/song.txt ok' && ok "the fixed song reloads" \
         || bad "the fixed song reloads" "$(cat "$tmp/e0.log")"
+    # rendered on a thread of its own while the window goes on, then put in place
+    wait_for "$tmp/e0.log" 'song .*rendered in .* now playing' && ok "the reloaded song renders in the background" \
+        || bad "the reloaded song renders in the background" "$(cat "$tmp/e0.log")"
     kill "$ed_pid"; wait "$ed_pid"; rc=$?; ed_pid=""
     n=$(grep -c 'no sound' "$tmp/e0.log"); alsa=$(grep -c 'ALSA lib' "$tmp/e0.log")
     [ "$rc" -eq 0 ] && [ "$n" -eq 1 ] && [ "$alsa" -eq 0 ] && ok "no sound device: one line, runs silently" \
