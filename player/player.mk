@@ -8,7 +8,9 @@
 # compressed by `hotloop pack` into packed.win32.c, which player/stub_win32.c unpacks.
 RELEASE ?= $(BUILD)/release
 PACKER  ?= $(HOTLOOP)
-PACK_BASE_WIN32 := 0x10000000
+# fixed addresses for the packed players: above where a small process keeps its heaps and
+# mapped files, and away from 0x10000000, where DLLs linked without a base of their own go
+PACK_BASE_WIN32 := 0x20000000
 PACK_BASE_WIN64 := 0x150000000
 
 PLAYER_SRC := $(addprefix engine/,gl.c hlmath.c mesh.c noise.c params.c physics.c sim.c font.c spline.c \
