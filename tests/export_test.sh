@@ -104,61 +104,41 @@ export HOME="$tmp/home" WINEPREFIX="$tmp/prefix" WINEDEBUG=-all
 mkdir -p "$HOME"
 printf 'pcm.!default { type file; slave.pcm "null"; file "%s"; format "wav" }\n' "$tmp/cap.wav" >"$HOME/.asoundrc"
 start_xvfb || { bad "Xvfb did not start"; finish; }
-w32=$(timeout 60 wine "$rel/demo.exe" -w 64x36 --time 1 --frames 1 2>&1); rc=$?
-# can this kernel run 32-bit code at all? (some are built or booted without ia32 emulation)
-ia32=yes
-if [ -x /lib/ld-linux.so.2 ]; then
-    /lib/ld-linux.so.2 --version >/dev/null 2>&1
-    [ $? -eq 126 ] && ia32=no
-fi
-if [ "$rc" -eq 0 ]; then ok "demo.exe runs under wine (32-bit)"
-elif [ "$ia32" = no ] && grep -q 'Exec format error' <<<"$w32"; then
-    # not a failure of demo.exe: nothing 32-bit runs on this kernel; said, not counted
-    echo "SKIP demo.exe under 32-bit wine: this kernel runs no 32-bit code" \
-         "($(dmesg 2>/dev/null | grep -o '32-bit emulation disabled.*' | tail -1)); the same player" \
-         "sources are checked below as demo64.exe under wine64"
-else
-    bad "demo.exe runs under wine (32-bit): exit $rc" "$w32"
-fi
-
-# the same sources for x86-64 where 32-bit code cannot run
-if ! make -s --no-print-directory player-win64 RELEASE="$rel" >"$tmp/log" 2>&1; then
-    bad "demo64.exe builds" "$(cat "$tmp/log")"
-    finish
-fi
-wine64=/usr/lib/wine/wine64
-[ -x "$wine64" ] || wine64=wine64
-first=1
-for t in 20 120; do
-    "$rel/demo" --time "$t" --samples 0 --out "$tmp/f$t" >/dev/null 2>&1
-    timeout 90 "$wine64" "$rel/demo64.exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
-    wine_pid=$!
-    best=""
-    for _ in $(seq 60); do
-        sleep 0.5
-        kill -0 "$wine_pid" 2>/dev/null || break
-        xwd -root -silent 2>/dev/null | convert xwd:- -crop 640x360+0+0 +repage "$tmp/shot.png" 2>/dev/null || continue
-        best=$(differ "$tmp/shot.png" "$tmp/f$t/frame_00000.png")
-        [ -n "$best" ] && [ "$best" -le 230 ] && break
-    done
-    # the audio check below wants two seconds of sound: the picture may match sooner
-    if [ "$first" = 1 ]; then
-        for _ in $(seq 40); do
-            [ "$(stat -c %s "$tmp/cap.wav" 2>/dev/null || echo 0)" -gt $((44 + 44100 * 4 * 2)) ] && break
-            kill -0 "$wine_pid" 2>/dev/null || break
+# check_player WINE EXE NAME: the window at a time in each scene against the Linux player's
+# frame, and the sound captured from the first of them against the song's render
+check_player() {
+    local wine=$1 exe=$2 name=$3 first=1 t best res pid
+    rm -f "$tmp/cap.wav"
+    for t in 20 70 120 170; do
+        # the window has no multisampling: the reference neither
+        [ -f "$tmp/w$t/frame_00000.png" ] || "$rel/demo" --time "$t" --samples 0 --out "$tmp/w$t" >/dev/null 2>&1
+        timeout 90 "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
+        pid=$!
+        best=""
+        for _ in $(seq 60); do
             sleep 0.5
+            kill -0 "$pid" 2>/dev/null || break
+            xwd -root -silent 2>/dev/null | convert xwd:- -crop 640x360+0+0 +repage "$tmp/shot.png" 2>/dev/null || continue
+            best=$(differ "$tmp/shot.png" "$tmp/w$t/frame_00000.png")
+            [ -n "$best" ] && [ "$best" -le 230 ] && break
         done
-    fi
-    kill "$wine_pid" 2>/dev/null
-    wait "$wine_pid" 2>/dev/null
-    wine_pid=""
-    [ -n "$best" ] && [ "$best" -le 230 ] && ok "wine64: demo64.exe's window at t=$t is the Linux player's frame ($best px differ)" ||
-        bad "wine64: demo64.exe's window at t=$t is the Linux player's frame (${best:-no screenshot} px differ)" \
-            "$(cat "$tmp/wine.log")"
-    if [ "$first" = 1 ]; then
-        first=0
-        # the captured sound from t on is the song's render from t on, sample for sample
-        res=$(python3 - "$tmp/cap.wav" "$tmp/song.wav" "$t" <<'PY'
+        # the audio check below wants two seconds of sound: the picture may match sooner
+        if [ "$first" = 1 ]; then
+            for _ in $(seq 40); do
+                [ "$(stat -c %s "$tmp/cap.wav" 2>/dev/null || echo 0)" -gt $((44 + 44100 * 4 * 2)) ] && break
+                kill -0 "$pid" 2>/dev/null || break
+                sleep 0.5
+            done
+        fi
+        kill "$pid" 2>/dev/null
+        wait "$pid" 2>/dev/null
+        [ -n "$best" ] && [ "$best" -le 230 ] && ok "$name: the window at t=$t is the Linux player's frame ($best px differ)" ||
+            bad "$name: the window at t=$t is the Linux player's frame (${best:-no screenshot} px differ)" \
+                "$(cat "$tmp/wine.log")"
+        if [ "$first" = 1 ]; then
+            first=0
+            # the captured sound from t on is the song's render from t on, sample for sample
+            res=$(python3 - "$tmp/cap.wav" "$tmp/song.wav" "$t" <<'PY'
 import sys
 def pcm(p):
     b = open(p, 'rb').read()
@@ -173,7 +153,37 @@ same = cap[:n] == ref[start:start + n]
 print('%.1f s captured, %s' % (n / 4 / 44100, 'identical' if same else 'different'))
 sys.exit(0 if same else 1)
 PY
-        ) && ok "wine64: the captured audio is the song from t=$t ($res)" || bad "wine64: the captured audio is the song from t=$t" "$res"
-    fi
-done
+            ) && ok "$name: the captured audio is the song from t=$t ($res)" || bad "$name: the captured audio is the song from t=$t" "$res"
+        fi
+    done
+}
+
+w32=$(timeout 60 wine "$rel/demo.exe" -w 64x36 --time 1 --frames 1 2>&1); rc=$?
+# can this kernel run 32-bit code at all? (some are built or booted without ia32 emulation)
+ia32=yes
+if [ -x /lib/ld-linux.so.2 ]; then
+    /lib/ld-linux.so.2 --version >/dev/null 2>&1
+    [ $? -eq 126 ] && ia32=no
+fi
+if [ "$rc" -eq 0 ]; then
+    ok "demo.exe runs under wine (32-bit)"
+    check_player wine "$rel/demo.exe" "wine: demo.exe"
+elif [ "$ia32" = no ] && grep -q 'Exec format error' <<<"$w32"; then
+    # not a failure of demo.exe: nothing 32-bit runs on this kernel; said, not counted
+    echo "SKIP demo.exe under 32-bit wine: this kernel runs no 32-bit code" \
+         "($(dmesg 2>/dev/null | grep -o '32-bit emulation disabled.*' | tail -1)); the same player" \
+         "sources are checked below as demo64.exe under wine64"
+else
+    bad "demo.exe runs under wine (32-bit): exit $rc" "$w32"
+fi
+
+# the same sources for x86-64, packed the same way: where 32-bit code cannot run, the check
+# of the Windows player's code (on a kernel that runs both, both are checked)
+if ! make -s --no-print-directory player-win64 RELEASE="$rel" >"$tmp/log" 2>&1; then
+    bad "demo64.exe builds" "$(cat "$tmp/log")"
+    finish
+fi
+wine64=/usr/lib/wine/wine64
+[ -x "$wine64" ] || wine64=wine64
+check_player "$wine64" "$rel/demo64.exe" "wine64: demo64.exe"
 finish
