@@ -426,7 +426,7 @@ typedef v4 fxv;
 #define FX_N 4
 #define FX_AT(p) V4U(p)
 #define FX_SPLAT(x) ((v4){ 0 } + (x))
-#define FX_PREV(last, y) __builtin_shuffle(last, y, (v4i){ 3, 4, 5, 6 })
+#define FX_PREV(last, y) __builtin_shufflevector(last, y, 3, 4, 5, 6)
 #define FX_LANE(x, f) ((x)[f])
 #endif
 
