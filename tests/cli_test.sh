@@ -94,5 +94,14 @@ fresh
 echo '#include "nope.glsl"' >>"$tmp/p/shaders/common.glsl"
 expect "shader: missing include names its includer" 1 'shaders/common.glsl:[0-9]+: error: .*nope.glsl' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
 
+# --- the packer on its own: bad input is named, never a crash
+expect "pack: usage" 2 'usage: hotloop pack' "$hl" pack
+printf 'not a program\n' >"$tmp/not.exe"
+expect "pack: not a PE file" 1 "not.exe: error: not an executable" "$hl" pack "$tmp/not.exe" "$tmp/out.c"
+head -c 200 /bin/ls >"$tmp/elf.exe"
+expect "pack: an ELF file" 1 "elf.exe: error: not an executable" "$hl" pack "$tmp/elf.exe" "$tmp/out.c"
+expect "pack: a missing file" 1 "nosuch.exe: error: cannot read" "$hl" pack "$tmp/nosuch.exe" "$tmp/out.c"
+[ ! -e "$tmp/out.c" ] && ok "pack: nothing written on errors" || bad "pack: nothing written on errors"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
