@@ -48,8 +48,12 @@ typedef struct exporter {
     param_set ps[64];        /* each scene's parameters */
     ex_buf params[64];       /* and frozen, one blob per scene */
     minify_names *names;     /* the demo-wide renames of uniforms, attributes and varyings */
-    char **pnames;           /* every parameter name that is not a renamed uniform: "#index" in the release */
+    char **pnames;           /* the parameters no shader has: "#index" in the release */
     int npnames;
+    struct name_list {       /* the names C code may pass to HL_NAME (c_names) */
+        char **v;
+        int n, oom;
+    } cnames;
     uint8_t *song;
     size_t song_size;
     ex_shader sh[MAX_SHADERS];
@@ -94,7 +98,8 @@ static int put_f(ex_buf *b, float f) { return put(b, &f, 4); }
 
 /* The release's name for a uniform, attribute or parameter: the minifier's short name for
  * what the shaders declare, "#k" for a parameter no shader has (never a GLSL name, so it
- * binds to nothing, as in the editor), else the name itself. */
+ * binds to nothing, as in the editor), else the name itself (one a shader keeps, say in a
+ * #define, or one only C uses, which no short name may equal: minify_all keeps it). */
 static const char *short_name(exporter *x, const char *name)
 {
     static char buf[16];
@@ -392,62 +397,7 @@ static size_t strip_unused(char *t, size_t len)
 static const minify_stage minify_stage_of[STAGE_COUNT] = { MINIFY_STAGE_VERTEX, MINIFY_STAGE_GEOMETRY,
                                                            MINIFY_STAGE_FRAGMENT };
 
-/* Everything is renamed: locals, functions, and through one demo-wide map (x->names)
- * uniforms, attributes and varyings; the C side follows through frozen_names.h (engine/names.h). */
-static int minify_all(exporter *x, size_t *before, size_t *after)
-{
-    minify_names *map = x->names = minify_names_new();
-    int err = !map;
-    for (int i = 0; i < x->nsh && !err; i++)
-        err = minify_names_scan(map, x->sh[i].src.text, x->sh[i].src.len, minify_stage_of[x->sh[i].stage],
-                                MINIFY_ALL, x->sh[i].path) != 0;
-    if (!err)
-        minify_names_assign(map);
-    *before = *after = 0;
-    for (int i = 0; i < x->nsh && !err; i++) {
-        ex_shader *s = &x->sh[i];
-        minify_opts mo = { .rename_locals = 1, .rename_functions = 1, .rename_uniforms = 1, .rename_varyings = 1,
-                           .strip_line_directives = 1, .stage = minify_stage_of[s->stage], .names = map,
-                           .path = s->path };
-        size_t n = 0;
-        char *m = minify_glsl(s->src.text, s->src.len, &mo, &n);
-        const char *pre = program_prelude[s->stage];
-        size_t k = strlen(pre);
-        if (!m || n < k || strncmp(m, pre, k)) {
-            if (m)
-                diag_error(s->path, 0, "the minified shader does not start with the stage prelude");
-            free(m);
-            err = 1;
-            break;
-        }
-        memmove(m, m + k, n - k + 1);
-        s->min = m;
-        s->min_len = strip_unused(m, n - k);
-        *before += s->src.len;
-        *after += s->min_len + 1;
-    }
-    return err ? -1 : 0;
-}
-
-static int add_pname(exporter *x, const char *name)
-{
-    if (minify_names_get(x->names, name))
-        return 0;
-    for (int i = 0; i < x->npnames; i++)
-        if (!strcmp(x->pnames[i], name))
-            return 0;
-    char **p = realloc(x->pnames, sizeof *p * (size_t)(x->npnames + 1));
-    if (!p || !(p[x->npnames] = strdup(name)))
-        return -1;
-    x->pnames = p;
-    x->npnames++;
-    return 0;
-}
-
-typedef struct name_list {
-    char **v;
-    int n, oom;
-} name_list;
+typedef struct name_list name_list;
 
 static void list_add(name_list *l, const char *name, size_t len)
 {
@@ -490,10 +440,9 @@ static void scan_hl_names(exporter *x, const char *dir, name_list *l)
         closedir(d);
 }
 
-/* frozen_names.h: HLN_<name> for every name the player's C code may pass to HL_NAME: the map's,
- * the parameters', the standard uniforms and attributes, and what the sources name. The
- * file is rewritten only when it changes, so the players recompile only then. */
-static int write_names(exporter *x, const char *path)
+/* every name the player's C code may pass to HL_NAME: the standard uniforms and attributes,
+ * the parameters, and what the sources of engine/, scenes/ and player/ name */
+static void c_names(exporter *x, name_list *l)
 {
     static const char *const std[] = {
 #define HL_STR(s) #s,
@@ -502,17 +451,91 @@ static int write_names(exporter *x, const char *path)
 #undef HL_U_STR
 #undef HL_STR
     };
-    name_list l = { 0 };
     for (size_t i = 0; i < sizeof std / sizeof std[0]; i++)
-        list_add(&l, std[i], strlen(std[i]));
+        list_add(l, std[i], strlen(std[i]));
+    for (int i = 0; i < x->proj.count; i++)
+        for (int k = 0; k < x->ps[i].count; k++)
+            list_add(l, x->ps[i].items[k].name, strlen(x->ps[i].items[k].name));
+    scan_hl_names(x, "engine", l);
+    scan_hl_names(x, "scenes", l);
+    scan_hl_names(x, "player", l);
+}
+
+static int is_param(const exporter *x, const char *name)
+{
+    for (int i = 0; i < x->proj.count; i++)
+        if (params_find(&x->ps[i], name) >= 0)
+            return 1;
+    return 0;
+}
+
+/* Everything is renamed: locals, functions, and through one demo-wide map (x->names)
+ * uniforms, attributes and varyings; the C side follows through frozen_names.h (engine/names.h). */
+static int minify_all(exporter *x, size_t *before, size_t *after)
+{
+    minify_names *map = x->names = minify_names_new();
+    int err = !map;
+    for (int i = 0; i < x->nsh && !err; i++)
+        err = minify_names_scan(map, x->sh[i].src.text, x->sh[i].src.len, minify_stage_of[x->sh[i].stage],
+                                MINIFY_ALL, x->sh[i].path) != 0;
+    /* what C names and no shader has: a parameter of no uniform gets "#k" (pnames); any
+     * other such name stays itself, and no shader's name may become it */
+    if (!err) {
+        c_names(x, &x->cnames);
+        err = x->cnames.oom;
+        for (int i = 0; i < x->cnames.n && !err; i++) {
+            const char *n = x->cnames.v[i];
+            if (minify_names_known(map, n))
+                continue;
+            if (is_param(x, n)) {
+                char **p = realloc(x->pnames, sizeof *p * (size_t)(x->npnames + 1));
+                err = !p || !(p[x->npnames] = strdup(n));
+                if (p)
+                    x->pnames = p, x->npnames += !err;
+            } else {
+                minify_names_keep(map, n);
+            }
+        }
+    }
+    if (!err)
+        minify_names_assign(map);
+    *before = *after = 0;
+    for (int i = 0; i < x->nsh && !err; i++) {
+        ex_shader *s = &x->sh[i];
+        minify_opts mo = { .rename_locals = 1, .rename_functions = 1, .rename_uniforms = 1, .rename_varyings = 1,
+                           .strip_line_directives = 1, .stage = minify_stage_of[s->stage], .names = map,
+                           .path = s->path };
+        size_t n = 0;
+        char *m = minify_glsl(s->src.text, s->src.len, &mo, &n);
+        const char *pre = program_prelude[s->stage];
+        size_t k = strlen(pre);
+        if (!m || n < k || strncmp(m, pre, k)) {
+            if (m)
+                diag_error(s->path, 0, "the minified shader does not start with the stage prelude");
+            free(m);
+            err = 1;
+            break;
+        }
+        memmove(m, m + k, n - k + 1);
+        s->min = m;
+        s->min_len = strip_unused(m, n - k);
+        *before += s->src.len;
+        *after += s->min_len + 1;
+    }
+    return err ? -1 : 0;
+}
+
+/* frozen_names.h: HLN_<name> for every name the player's C code may pass to HL_NAME (c_names)
+ * and every name of the map. The file is rewritten only when it changes, so the players
+ * recompile only then. */
+static int write_names(exporter *x, const char *path)
+{
+    name_list l = { 0 };
+    for (int i = 0; i < x->cnames.n; i++)
+        list_add(&l, x->cnames.v[i], strlen(x->cnames.v[i]));
     const char *name, *sh;
     for (int i = 0; minify_names_entry(x->names, i, &name, &sh); i++)
         list_add(&l, name, strlen(name));
-    for (int i = 0; i < x->npnames; i++)
-        list_add(&l, x->pnames[i], strlen(x->pnames[i]));
-    scan_hl_names(x, "engine", &l);
-    scan_hl_names(x, "scenes", &l);
-    scan_hl_names(x, "player", &l);
     char *text = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&text, &len);
@@ -546,10 +569,6 @@ static int write_names(exporter *x, const char *path)
 /* parameters with the release's names, and frozen_names.h for the C side */
 static int freeze_names(exporter *x)
 {
-    for (int i = 0; i < x->proj.count; i++)
-        for (int k = 0; k < x->ps[i].count; k++)
-            if (add_pname(x, x->ps[i].items[k].name))
-                return -1;
     for (int i = 0; i < x->proj.count; i++) {
         char rel[128], path[PATH_MAX + 64];
         snprintf(rel, sizeof rel, "scenes/%s.ini", x->proj.scenes[i].name);
@@ -562,10 +581,8 @@ static int freeze_names(exporter *x)
     return write_names(x, path);
 }
 
-static const char *map_name(void *user, const char *name)
-{
-    return minify_names_get(((exporter *)user)->names, name);
-}
+/* the check's names are the release's */
+static const char *map_name(void *user, const char *name) { return short_name(user, name); }
 
 /* the project's files, with the minified text in place of the shaders x->only selects */
 static char *read_minified(void *user, const char *path, size_t *len)
@@ -888,7 +905,7 @@ static int measure(exporter *x, export_sizes *s)
         goto done;
     }
     s->linked = (long)len;
-    pack_filter_calls(im.img + (im.text - im.first), im.text + im.text_size <= im.first + im.size ? im.text_size : 0);
+    pack_filter_calls(im.img + (im.text - im.first), im.text_size);
     if (!(cost = malloc(im.size * sizeof *cost + 1)) || !(taken = calloc(1, im.size + 1)) ||
         !(by_len = malloc(sizeof *by_len * (size_t)(x->npiece + 1))) ||
         pack_compress(im.img, im.size, &out, &n, cost))
@@ -896,7 +913,7 @@ static int measure(exporter *x, export_sizes *s)
     double bits = 0;
     for (size_t i = im.text - im.first; i < im.text - im.first + im.text_size && i < im.size; i++)
         bits += cost[i];
-    memset(taken + (im.text - im.first), 1, im.text_size < im.size ? im.text_size : im.size);
+    memset(taken + (im.text - im.first), 1, im.text_size);
     s->packed[EXPORT_CODE] = lround(bits / 8);
     s->raw[EXPORT_CODE] = im.text_size;
     /* longest pieces first, so a short one is not found inside a longer one */
@@ -1074,6 +1091,9 @@ done:
     for (int i = 0; i < x->npnames; i++)
         free(x->pnames[i]);
     free(x->pnames);
+    for (int i = 0; i < x->cnames.n; i++)
+        free(x->cnames.v[i]);
+    free(x->cnames.v);
     minify_names_free(x->names);
     for (int i = 0; i < x->nsh; i++) {
         shader_src_free(&x->sh[i].src);

@@ -210,6 +210,7 @@ static void progress(int done, int total)
 /* the project's soundtrack, or an error naming why there is none */
 static int load_song(const opts *o, soundtrack *st)
 {
+    memset(st, 0, sizeof *st); /* soundtrack_free is safe on it whatever happens below */
     char path[4096];
     snprintf(path, sizeof path, "%s/project.ini", o->project);
     size_t len;
@@ -242,7 +243,7 @@ static int song_range(const opts *o, const soundtrack *st, int *first, int *n)
 
 static int cmd_wav(opts *o)
 {
-    soundtrack st;
+    soundtrack st = { 0 };
     int rc = load_song(o, &st), first = 0, n = 0;
     if (!rc)
         rc = song_range(o, &st, &first, &n);
@@ -260,7 +261,7 @@ static int cmd_wav(opts *o)
 static int cmd_video(opts *o)
 {
     double fps = o->has_fps ? o->fps : 60.0;
-    soundtrack st;
+    soundtrack st = { 0 };
     int rc = load_song(o, &st), first = 0, n = 0;
     if (!rc)
         rc = song_range(o, &st, &first, &n);

@@ -933,6 +933,12 @@ const char *minify_names_get(const minify_names *n, const char *name)
     return e ? e->val : NULL;
 }
 
+int minify_names_known(const minify_names *n, const char *name)
+{
+    size_t len = strlen(name);
+    return n && (st_find(&n->e, name, len) || st_find(&n->kept, name, len));
+}
+
 int minify_names_entry(const minify_names *n, int i, const char **name, const char **short_name_out)
 {
     if (!n || i < 0 || i >= n->nord)

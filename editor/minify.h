@@ -39,6 +39,8 @@ int minify_names_scan(minify_names *n, const char *src, size_t len, minify_stage
 void minify_names_assign(minify_names *n);
 /* the short name, or NULL if name is not renamed (unknown, kept, or not yet assigned) */
 const char *minify_names_get(const minify_names *n, const char *name);
+/* 1 when the map has the name at all: to rename, or kept (a shader declares or uses it) */
+int minify_names_known(const minify_names *n, const char *name);
 /* entries in assignment order, for the generated C table: returns the kind mask,
  * 0 past the end; *short_name is NULL for a kept entry */
 int minify_names_entry(const minify_names *n, int i, const char **name, const char **short_name);

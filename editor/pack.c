@@ -99,15 +99,18 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
     unsigned nsec = rd(f + pe + 6, 2), optsz = rd(f + pe + 20, 2);
     const uint8_t *opt = f + pe + 24;
     size_t sec = pe + 24 + optsz;
-    if (sec + 40 * (size_t)nsec > len || optsz < 96)
+    if (sec + 40 * (size_t)nsec > len || optsz < 2)
         FAIL("truncated PE headers");
     unsigned magic = rd(opt, 2);
     if (magic != 0x10b && magic != 0x20b)
         FAIL("unknown optional header 0x%x", magic);
     im->pe64 = magic == 0x20b;
-    const uint8_t *dirs = opt + (im->pe64 ? 112 : 96);
-    unsigned ndirs = rd(opt + (im->pe64 ? 108 : 92), 4);
-    if (dirs + 8 * (size_t)ndirs > f + sec)
+    size_t dir0 = im->pe64 ? 112 : 96; /* the data directories, in the optional header */
+    if (optsz < dir0)
+        FAIL("truncated PE headers");
+    const uint8_t *dirs = opt + dir0;
+    unsigned ndirs = rd(opt + dir0 - 4, 4);
+    if (ndirs > 16 || dir0 + 8 * (size_t)ndirs > optsz)
         FAIL("truncated data directories");
     im->entry = rd(opt + 16, 4);
     im->base = im->pe64 ? (uint64_t)rd(opt + 24, 4) | (uint64_t)rd(opt + 28, 4) << 32 : rd(opt + 28, 4);
@@ -117,6 +120,10 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
         FAIL("the player has relocations: link it with --disable-reloc-section at a fixed base");
     if (ndirs > 9 && rd(dirs + 9 * 8 + 4, 4))
         FAIL("the player uses thread-local storage, which the stub does not set up");
+    if (ndirs > 13 && rd(dirs + 13 * 8 + 4, 4))
+        FAIL("the player has delay-loaded imports, which the stub does not resolve");
+    if (image_size > PACK_MAX_IMAGE)
+        FAIL("an image of %u bytes: more than the packer takes (%d MiB)", image_size, PACK_MAX_IMAGE >> 20);
     if (!nsec)
         FAIL("no sections");
     uint32_t first = UINT32_MAX, end = 0;
@@ -146,6 +153,11 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
     /* the stub's memory comes zeroed: trailing zeros need not be stored */
     while (im->size && !im->img[im->size - 1])
         im->size--;
+    /* the call filter's range: .text as far as the stored image goes */
+    im->text_size = im->text + im->text_size <= im->first + im->size ? im->text_size
+                    : im->text < im->first + im->size ? (uint32_t)(im->first + im->size - im->text) : 0;
+    if (!im->text_size)
+        im->text = im->first;
     return 0;
 #undef FAIL
 }
@@ -170,8 +182,6 @@ int pack_main(int argc, char **argv)
         fprintf(stderr, "%s: error: %s\n", argv[1], err);
         return 1;
     }
-    if (im.text + im.text_size > im.first + im.size)
-        im.text_size = im.first + (uint32_t)im.size > im.text ? im.first + (uint32_t)im.size - im.text : 0;
     pack_filter_calls(im.img + (im.text - im.first), im.text_size);
     uint8_t *out = NULL;
     size_t n = 0;

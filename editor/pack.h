@@ -23,9 +23,11 @@ typedef struct pack_image {
     uint64_t base;              /* the address it was linked for */
     uint32_t first, span;       /* RVA of the first section; SizeOfImage */
     uint32_t entry, imports;    /* RVAs of the entry point and the import directory */
-    uint32_t text, text_size;   /* RVA and size of .text (the call filter's range) */
+    uint32_t text, text_size;   /* RVA and size of .text within the image (the call filter's range) */
     int pe64;
 } pack_image;
+
+#define PACK_MAX_IMAGE (64 << 20)   /* bytes of image: a demo's player is a few hundred KiB */
 
 /* Reads a linked PE file into im. Errors (not a PE, relocations, TLS, ...) go to err. */
 int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t errn);

@@ -8,6 +8,8 @@
 # compressed by `hotloop pack` into packed.win32.c, which player/stub_win32.c unpacks.
 RELEASE ?= $(BUILD)/release
 PACKER  ?= $(HOTLOOP)
+# a pack or link that fails leaves no half-written file behind to be taken as done
+.DELETE_ON_ERROR:
 # fixed addresses for the packed players: above where a small process keeps its heaps and
 # mapped files, and away from 0x10000000, where DLLs linked without a base of their own go
 PACK_BASE_WIN32 := 0x20000000
@@ -43,7 +45,8 @@ $(RELEASE)/demo.raw.exe: $(WIN_OBJ) $(RELEASE)/frozen.win32.o
 	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,--image-base,$(PACK_BASE_WIN32) -Wl,-Map,$(@:.exe=.map) \
 	    -o $@ $^ $(WIN_LIBS)
 
-$(RELEASE)/packed.win32.c: $(RELEASE)/demo.raw.exe
+# the packed data follows the model: a change to engine/unpack.* packs again
+$(RELEASE)/packed.win32.c: $(RELEASE)/demo.raw.exe engine/unpack.c engine/unpack.h
 	$(PACKER) pack $< $@
 
 # the stub's own loops stay loops (it has no memset to call)
@@ -94,7 +97,7 @@ $(RELEASE)/demo.raw64.exe: $(WIN64_OBJ) $(RELEASE)/frozen.win64.o
 	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -Wl,--image-base,$(PACK_BASE_WIN64) \
 	    -o $@ $^ $(WIN_LIBS)
 
-$(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe
+$(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe engine/unpack.c engine/unpack.h
 	$(PACKER) pack $< $@
 $(RELEASE)/stub.win64.o: player/stub_win32.c engine/unpack.h
 	$(WIN64_CC) $(WIN64_CFLAGS) $(STUB_CFLAGS) -c $< -o $@

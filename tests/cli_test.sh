@@ -94,6 +94,11 @@ fresh
 echo '#include "nope.glsl"' >>"$tmp/p/shaders/common.glsl"
 expect "shader: missing include names its includer" 1 'shaders/common.glsl:[0-9]+: error: .*nope.glsl' "$hl" render --project "$tmp/p" --time 1 --size 32x18 --samples 0 --out "$tmp/x.png"
 
+# --- the soundtrack of a project that does not open: its errors, never a crash
+mkdir -p "$tmp/broken" && printf '[project]\ngarbage line\n' >"$tmp/broken/project.ini"
+expect "render --wav: a broken project is named" 1 'project.ini:2: error' "$hl" render --project "$tmp/broken" --wav "$tmp/x.wav"
+expect "render --video: a broken project is named" 1 'project.ini:2: error' "$hl" render --project "$tmp/broken" --video "$tmp/x.mp4"
+
 # --- the packer on its own: bad input is named, never a crash
 expect "pack: usage" 2 'usage: hotloop pack' "$hl" pack
 printf 'not a program\n' >"$tmp/not.exe"

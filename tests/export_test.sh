@@ -70,7 +70,9 @@ if [ -f "$names" ]; then
         long=${macro#HLN_} short=${short//\"/}
         [ "$long" = "$short" ] && continue
         renamed=$((renamed + 1))
-        LC_ALL=C grep -q -a -P "\\x00$long\\x00" "$rel/demo.raw.exe" && left="$left $long"
+        # as a string of its own: after anything but a name's character, up to its NUL (past
+        # the headers, whose section names are no uniforms)
+        tail -c +1025 "$rel/demo.raw.exe" | LC_ALL=C grep -q -a -P "(?<![A-Za-z0-9_])$long\\x00" && left="$left $long"
     done < <(grep '^#define HLN_' "$names")
     [ "$renamed" -gt 50 ] && [ -z "$left" ] &&
         ok "$renamed uniform, attribute and parameter names renamed, none left in the player" ||
@@ -179,7 +181,7 @@ fi
 
 # the same sources for x86-64, packed the same way: where 32-bit code cannot run, the check
 # of the Windows player's code (on a kernel that runs both, both are checked)
-if ! make -s --no-print-directory player-win64 RELEASE="$rel" >"$tmp/log" 2>&1; then
+if ! make -s --no-print-directory player-win64 RELEASE="$rel" PACKER="$hl" >"$tmp/log" 2>&1; then
     bad "demo64.exe builds" "$(cat "$tmp/log")"
     finish
 fi

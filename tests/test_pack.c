@@ -212,6 +212,17 @@ static void test_pe_reader(void **state)
     f[0] = 'X';
     assert_int_equal(pack_load_pe(f, n, &im, err, sizeof err), -1);
     assert_non_null(strstr(err, "MZ"));
+    /* a 64-bit optional header too short for its directories */
+    make_pe(f, 0, 0);
+    f[0x80 + 24] = 0x0b, f[0x80 + 25] = 0x02, f[0x80 + 20] = 96;
+    assert_int_equal(pack_load_pe(f, n, &im, err, sizeof err), -1);
+    assert_non_null(strstr(err, "truncated"));
+    /* a small file that claims 4 GiB of image: refused, not allocated */
+    make_pe(f, 0, 0);
+    f[0x80 + 24 + 56 + 3] = 0xff;               /* SizeOfImage 0xff003000 */
+    f[0x80 + 24 + 224 + 40 + 12 + 3] = 0xf0;    /* .idata at 0xf0002000 */
+    assert_int_equal(pack_load_pe(f, n, &im, err, sizeof err), -1);
+    assert_non_null(strstr(err, "more than the packer takes"));
     /* every prefix and every flipped header byte: an answer, never a crash */
     make_pe(f, 0, 0);
     for (size_t cut = 0; cut < n; cut += 7)
