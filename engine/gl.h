@@ -35,6 +35,7 @@ typedef ptrdiff_t GLsizeiptr;
     X(void, ClearColor, (GLfloat r, GLfloat g, GLfloat b, GLfloat a)) \
     X(void, ClearStencil, (GLint s)) \
     X(void, Viewport, (GLint x, GLint y, GLsizei w, GLsizei h)) \
+    X(void, Scissor, (GLint x, GLint y, GLsizei w, GLsizei h)) \
     X(void, Enable, (GLenum cap)) \
     X(void, Disable, (GLenum cap)) \
     X(void, BlendFunc, (GLenum sf, GLenum df)) \

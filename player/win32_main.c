@@ -31,6 +31,27 @@ static void die(const char *what)
     ExitProcess(1);
 }
 
+/* The start-up's progress, f of 1: a thin bar across a black screen, drawn with two clears
+ * (no shader is built yet); messages are taken so that the window stays responsive, and
+ * Escape quits already. */
+static void progress(HDC dc, int w, int h, float f)
+{
+    MSG msg;
+    while (PeekMessageA(&msg, NULL, 0, 0, PM_REMOVE))
+        DispatchMessageA(&msg);
+    if (GetAsyncKeyState(VK_ESCAPE))
+        ExitProcess(0);
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.ClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.Enable(GL_SCISSOR_TEST);
+    gl.Scissor(w / 4, h / 2, (int)((float)(w / 2) * f) + 1, h / 180 + 1);
+    gl.ClearColor(0.5f, 0.5f, 0.5f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.Disable(GL_SCISSOR_TEST);
+    SwapBuffers(dc);
+}
+
 /* a decimal number at *s ("12", "1.5"), moving *s past it */
 static float number(const char **s)
 {
@@ -125,7 +146,8 @@ void entry(void)
     if (gl_load(get_proc, NULL))
         die("OpenGL 3.3 is needed: this driver lacks some of its functions.");
 
-    /* the whole song at start-up (under a second), 16-bit as the editor writes it */
+    /* the whole song at start-up (a few seconds: the bar shows how far), 16-bit as the
+     * editor writes it */
     song *sg = calloc(1, sizeof *sg);
     synth *sy = calloc(1, sizeof *sy);
     if (!sg || !sy || song_from_binary(sg, frozen.song, (size_t)frozen.song_size))
@@ -138,6 +160,8 @@ void entry(void)
     synth_init(sy, sg);
     for (int done = 0; done < n; done += 1024) {
         int k = n - done < 1024 ? n - done : 1024;
+        if (done % (64 * 1024) == 0)
+            progress(dc, w, h, (float)done / (float)n);
         synth_render(sy, buf, k);
         for (int i = 0; i < 2 * k; i++) {
             float v = buf[i] < -1.0f ? -1.0f : buf[i] > 1.0f ? 1.0f : buf[i];
@@ -145,6 +169,7 @@ void entry(void)
         }
     }
     free(sy);
+    progress(dc, w, h, 1.0f);
 
     demo *dm = demo_open(&(demo_desc){ .width = w, .height = h });
     if (!dm)
