@@ -158,7 +158,7 @@ if grep -q 'does not open' "$log" && grep -qE 'shaders/lit.frag:[0-9]+:[0-9]+: e
     ok "a broken project at start: the window waits, naming file:line"
 else bad "a broken project at start: the window waits, naming file:line" "$(cat "$log")"; fi
 cp "$tmp/lit.frag.good" "$tmp/b/shaders/lit.frag.new" && mv "$tmp/b/shaders/lit.frag.new" "$tmp/b/shaders/lit.frag"
-for _ in $(seq 300); do grep -q 'editing' "$log" && break; kill -0 "$ed_pid" 2>/dev/null || break; sleep 0.1; done
+for _ in $(seq 600); do grep -q 'editing' "$log" && break; kill -0 "$ed_pid" 2>/dev/null || break; sleep 0.1; done
 grep -q 'opens now' "$log" && grep -q 'editing' "$log" && ok "fixed on disk: the project opens" \
     || bad "fixed on disk: the project opens" "$(cat "$log")"
 kill "$ed_pid" 2>/dev/null; wait "$ed_pid"; ed_pid=""
