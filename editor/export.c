@@ -963,14 +963,15 @@ static int size_report(exporter *x, size_t shaders_before)
         return -1;
     }
     char note[128];
+    long budget = x->o->budget > 0 ? x->o->budget : EXPORT_BUDGET;
     snprintf(path, sizeof path, "%s/size.txt", x->out);
     FILE *files[2] = { stdout, fopen(path, "w") };
     for (int k = 0; k < 2; k++) {
         FILE *f = files[k];
         if (!f)
             continue;
-        fprintf(f, "demo.exe: %ld bytes (%.1f KiB) of a %d KiB budget; target %d KiB, ambition %d KiB\n", s.total,
-                (double)s.total / 1024.0, EXPORT_BUDGET / 1024, EXPORT_TARGET / 1024, EXPORT_AMBITION / 1024);
+        fprintf(f, "demo.exe: %ld bytes (%.1f KiB) of a %g KiB budget; target %d KiB, ambition %d KiB\n", s.total,
+                (double)s.total / 1024.0, (double)budget / 1024.0, EXPORT_TARGET / 1024, EXPORT_AMBITION / 1024);
         fprintf(f, "  %-18s %7s %7s  %6s\n", "part", "linked", "packed", "share");
         report_line(f, "code (.text)", s.raw[EXPORT_CODE], s.packed[EXPORT_CODE], s.total,
                     "engine, scenes, synth, player");
@@ -992,9 +993,9 @@ static int size_report(exporter *x, size_t shaders_before)
     }
     if (files[1])
         fclose(files[1]);
-    if (s.total > EXPORT_BUDGET) {
-        fprintf(stderr, "%s/demo.exe: error: %ld bytes is over the %d KiB budget\n", x->out, s.total,
-                EXPORT_BUDGET / 1024);
+    if (s.total > budget) {
+        fprintf(stderr, "%s/demo.exe: error: %ld bytes is over the %g KiB budget (%ld bytes too many; the file "
+                        "stays for inspection)\n", x->out, s.total, (double)budget / 1024.0, s.total - budget);
         return -1;
     }
     if (s.total > EXPORT_TARGET)

@@ -14,6 +14,7 @@ typedef struct export_opts {
     const char *src_root;  /* hotloop's source tree (Makefile, engine/, player/) */
     const char *out;       /* NULL: SRC_ROOT/build/release */
     int check_size;        /* check frames' width (height = width * 9 / 16); 0: 320 */
+    long budget;           /* bytes demo.exe may have; 0: EXPORT_BUDGET */
 } export_opts;
 
 /* where the bytes of demo.exe go: as linked (demo.raw.exe) and as packed into demo.exe */
@@ -33,7 +34,7 @@ typedef struct export_sizes {
 
 /* Runs every step with a progress line on stderr and the size report on stdout.
  * Returns 0, 1 for an error in the project, a failed check or build, or a release
- * over EXPORT_BUDGET (the files stay written for inspection). */
+ * over the budget (the files stay written for inspection). */
 int export_run(const export_opts *o);
 
 #endif

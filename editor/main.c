@@ -47,10 +47,10 @@ static const char usage[] =
     "  sheet [--project DIR] [--every S] [--cols N] [--size WxH] --out FILE.png\n"
     "                       a contact sheet: one frame every S seconds (default 8) in one PNG\n"
     "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n"
-    "  export [DIR] [--out OUTDIR]\n"
-    "                       freezes the project into OUTDIR/demo.exe (Win32, no C runtime) and\n"
+    "  export [DIR] [--out OUTDIR] [--budget BYTES]\n"
+    "                       freezes the project into OUTDIR/demo.exe (Win32, no C runtime, packed) and\n"
     "                       OUTDIR/demo (Linux, for checks), default build/release; prints where\n"
-    "                       the bytes go; fails over the 128 KiB budget (docs/export.md)\n"
+    "                       the bytes go; fails over the budget (default 128k; 64k, 4096, ...)\n"
     "  import-midi FILE.mid [--out SONG.txt]\n"
     "                       a Standard MIDI File as song text (docs/song.md), on stdout by default\n"
     "  pack PLAYER.exe OUT.c\n"
@@ -552,6 +552,16 @@ static int cmd_export(int argc, char **argv)
     for (int i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--out") && i + 1 < argc)
             e.out = argv[++i];
+        else if (!strcmp(argv[i], "--budget") && i + 1 < argc) {
+            /* bytes, or KiB with a k: 65536, 64k */
+            char *end;
+            double v = strtod(argv[++i], &end);
+            if (*end == 'k' || *end == 'K')
+                v *= 1024, end++;
+            if (*end || !(v >= 1024 && v <= 1 << 30))
+                return bad_usage("--budget wants bytes or KiB (65536, 64k; at least 1k), got '%s'", argv[i]);
+            e.budget = (long)v;
+        }
         else if (argv[i][0] == '-')
             return bad_usage("unknown option '%s'", argv[i]);
         else if (!e.project)

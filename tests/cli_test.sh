@@ -99,6 +99,8 @@ mkdir -p "$tmp/broken" && printf '[project]\ngarbage line\n' >"$tmp/broken/proje
 expect "render --wav: a broken project is named" 1 'project.ini:2: error' "$hl" render --project "$tmp/broken" --wav "$tmp/x.wav"
 expect "render --video: a broken project is named" 1 'project.ini:2: error' "$hl" render --project "$tmp/broken" --video "$tmp/x.mp4"
 
+expect "export: a bad --budget" 2 'budget wants bytes or KiB' "$hl" export --budget 12x
+
 # --- the packer on its own: bad input is named, never a crash
 expect "pack: usage" 2 'usage: hotloop pack' "$hl" pack
 printf 'not a program\n' >"$tmp/not.exe"

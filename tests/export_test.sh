@@ -45,6 +45,11 @@ else
         bad "over budget ($size bytes) but exit $rc" "$out"
     fi
 fi
+# a smaller budget, as for a compo's size class: over it the export fails and keeps the file
+out2=$("$hl" export --out "$rel" --budget 40k 2>&1); rc2=$?
+[ "$rc2" -eq 1 ] && grep -q 'over the 40 KiB budget' <<<"$out2" && [ -f "$rel/demo.exe" ] &&
+    ok "over a --budget of 40k: exit 1, said, demo.exe kept" ||
+    bad "over a --budget of 40k: exit 1, said, demo.exe kept (exit $rc2)" "$(tail -5 <<<"$out2")"
 grep -q 'the minified shaders draw the originals' <<<"$out" && ok "minified shaders checked against the originals" ||
     bad "minified shaders checked against the originals" "$out"
 
