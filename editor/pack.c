@@ -178,6 +178,11 @@ int pack_main(int argc, char **argv)
     pack_image im;
     int rc = pack_load_pe(f, len, &im, err, sizeof err);
     free(f);
+    if (!rc && im.first != 0x1000) {
+        snprintf(err, sizeof err, "the first section is at 0x%x: the stub reserves memory from 0x1000 on", im.first);
+        free(im.img);
+        rc = -1;
+    }
     if (rc) {
         fprintf(stderr, "%s: error: %s\n", argv[1], err);
         return 1;
@@ -196,6 +201,9 @@ int pack_main(int argc, char **argv)
                 im.size, n);
         fprintf(o, "const unpack_image unpack_info = { %#llxu, %uu, %uu, %zuu, %uu, %uu, %uu, %uu };\n",
                 (unsigned long long)im.base, im.span, im.first, im.size, im.text, im.text_size, im.imports, im.entry);
+        /* the player's memory, from its first section on: demo.exe's first section (player/stub.ld) */
+        fprintf(o, "__asm__(\".section .bss$image,\\\"bw\\\"\\n\\t.space %u\\n\\t.text\\n\");\n\n",
+                im.span - im.first);
         fprintf(o, "const uint8_t unpack_data[%zu] = {", n);
         for (size_t i = 0; i < n; i++)
             fprintf(o, "%s%u,", i % 24 ? "" : "\n", out[i]);

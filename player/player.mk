@@ -10,10 +10,10 @@ RELEASE ?= $(BUILD)/release
 PACKER  ?= $(HOTLOOP)
 # a pack or link that fails leaves no half-written file behind to be taken as done
 .DELETE_ON_ERROR:
-# fixed addresses for the packed players: above where a small process keeps its heaps and
-# mapped files, and away from 0x10000000, where DLLs linked without a base of their own go
-PACK_BASE_WIN32 := 0x20000000
-PACK_BASE_WIN64 := 0x150000000
+# the packed players are linked at the exe's own base: demo.exe reserves their memory there
+# as its first section (player/stub.ld)
+PACK_BASE_WIN32 := 0x400000
+PACK_BASE_WIN64 := 0x140000000
 
 PLAYER_SRC := $(addprefix engine/,gl.c hlmath.c mesh.c noise.c params.c physics.c sim.c font.c spline.c \
               synth.c scene.c program.c demo.c project.c) $(SCENE_SRC)
@@ -58,8 +58,8 @@ $(RELEASE)/unpack.win32.o: engine/unpack.c engine/unpack.h
 $(RELEASE)/packed.win32.o: $(RELEASE)/packed.win32.c engine/unpack.h
 	$(WIN_CC) $(WIN_CFLAGS) -c $< -o $@
 
-$(RELEASE)/demo.exe: $(RELEASE)/stub.win32.o $(RELEASE)/unpack.win32.o $(RELEASE)/packed.win32.o
-	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -o $@ $^ -luser32 -lkernel32
+$(RELEASE)/demo.exe: $(RELEASE)/stub.win32.o $(RELEASE)/unpack.win32.o $(RELEASE)/packed.win32.o player/stub.ld
+	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,-T,player/stub.ld -o $@ $(filter %.o,$^) -luser32 -lkernel32
 
 # --- Linux: the same frozen data and HL_PLAYER engine, drawn headless through EGL
 LINUX_OBJ := $(patsubst %.c,$(RELEASE)/obj/linux/%.o,$(PLAYER_SRC) player/linux_main.c) \
@@ -106,8 +106,9 @@ $(RELEASE)/unpack.win64.o: engine/unpack.c engine/unpack.h
 $(RELEASE)/packed.win64.o: $(RELEASE)/packed.win64.c engine/unpack.h
 	$(WIN64_CC) $(WIN64_CFLAGS) -c $< -o $@
 
-$(RELEASE)/demo64.exe: $(RELEASE)/stub.win64.o $(RELEASE)/unpack.win64.o $(RELEASE)/packed.win64.o
-	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -o $@ $^ -luser32 -lkernel32
+$(RELEASE)/demo64.exe: $(RELEASE)/stub.win64.o $(RELEASE)/unpack.win64.o $(RELEASE)/packed.win64.o player/stub.ld
+	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -Wl,-T,player/stub.ld -o $@ $(filter %.o,$^) \
+	    -luser32 -lkernel32
 
 .PHONY: player-win64
 player-win64: $(RELEASE)/demo64.exe

@@ -1,6 +1,7 @@
 /* stub_win32: what demo.exe runs first. The player itself is packed inside (hotloop pack,
- * editor/pack.c): this reserves the memory the player was linked for, unpacks it there,
- * fills its import table the way the Windows loader would, and enters it. */
+ * editor/pack.c), and its memory is the exe's first section, at the addresses the player was
+ * linked for (player/stub.ld): this unpacks it there, lets it run as code, fills its import
+ * table the way the Windows loader would, and enters it. */
 #define WIN32_LEAN_AND_MEAN
 #include <windows.h>
 #include "unpack.h"
@@ -21,10 +22,12 @@ void entry(void)
 {
     unpack_model model;
     const unpack_image *u = &unpack_info;
-    uint8_t *b = VirtualAlloc((void *)u->base, u->span, MEM_RESERVE | MEM_COMMIT, PAGE_EXECUTE_READWRITE);
+    /* the player's memory is this exe's first section (player/stub.ld), zeroed and writable */
+    uint8_t *b = (uint8_t *)u->base;
     unsigned bits = unpack_table_bits(u->size);
     uint16_t *tables = VirtualAlloc(NULL, UNPACK_TABLE_BYTES(bits), MEM_RESERVE | MEM_COMMIT, PAGE_READWRITE);
-    if (b != (uint8_t *)u->base || !tables)
+    DWORD was;
+    if (!tables || !VirtualProtect(b + u->first, u->span - u->first, PAGE_EXECUTE_READWRITE, &was))
         die("cannot have the memory to unpack the demo", "");
     unpack_model_init(&model, tables, bits);
     unpack(&model, unpack_data, b + u->first, u->size);
