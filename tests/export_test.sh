@@ -62,6 +62,27 @@ for t in 20 70 120 170; do
     [ -n "$d" ] && [ "$d" -le 58 ] && ok "t=$t: the frozen player draws hotloop render's frame ($d px differ)" ||
         bad "t=$t: the frozen player draws hotloop render's frame (${d:-?} px differ)" "$(cat "$tmp/log")"
 done
+
+# a parameter whose uniform a shader keeps by name (it appears in a preprocessor line): the
+# release must bind it under that name, as the editor does
+mkdir -p "$tmp/k"
+cp -r project.ini scenes shaders "$tmp/k/"
+sed -i 's/^uniform float vignette;.*/&\n#define VIGNETTE vignette/' "$tmp/k/shaders/displace_bg.frag"
+if grep -q '^#define VIGNETTE' "$tmp/k/shaders/displace_bg.frag" &&
+        "$hl" export "$tmp/k" --out "$tmp/krel" >"$tmp/klog" 2>&1; then
+    grep -q '^#define HLN_vignette "vignette"$' "$tmp/krel/frozen_names.h" &&
+        ok "a uniform a shader keeps keeps its name in frozen_names.h" ||
+        bad "a uniform a shader keeps keeps its name in frozen_names.h" "$(grep vignette "$tmp/krel/frozen_names.h")"
+    mkdir -p "$tmp/kf"
+    "$hl" render --project "$tmp/k" --time 70 --size 320x180 --out "$tmp/kref.png" >/dev/null 2>&1
+    "$tmp/krel/demo" --time 70 --size 320x180 --out "$tmp/kf" >"$tmp/log" 2>&1
+    d=$(differ "$tmp/kref.png" "$tmp/kf/frame_00000.png")
+    [ -n "$d" ] && [ "$d" -le 58 ] && ok "and the frozen player draws it as the editor does ($d px differ)" ||
+        bad "and the frozen player draws it as the editor does (${d:-?} px differ)" "$(cat "$tmp/log")"
+else
+    bad "export of a project whose shader keeps a uniform's name" "$(tail -20 "$tmp/klog")"
+fi
+
 "$hl" render --wav "$tmp/song.wav" >/dev/null 2>&1
 "$rel/demo" --wav "$tmp/frozen.wav" >"$tmp/log" 2>&1
 cmp -s "$tmp/song.wav" "$tmp/frozen.wav" && ok "the frozen song renders the same samples" ||
