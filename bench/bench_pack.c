@@ -33,7 +33,7 @@ int main(int argc, char **argv)
         printf("%s: %s\n", path, err);
         return 1;
     }
-    pack_filter_calls(im.img + (im.text - im.first), im.text_size);
+    unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
     uint8_t *out = NULL, *back = malloc(im.size + 1);
     size_t n = 0;
     double t0 = now_ms();

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 #include "song.h"
+#include "soundtrack.h"
 #include "synth.h"
 #include "hlmath.h"
 
@@ -17,34 +18,6 @@ static double now_ms(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
-
-static void put32(FILE *f, uint32_t v) { fputc(v & 255, f), fputc(v >> 8 & 255, f), fputc(v >> 16 & 255, f), fputc(v >> 24, f); }
-static void put16(FILE *f, unsigned v) { fputc(v & 255, f), fputc(v >> 8 & 255, f); }
-
-/* 16-bit stereo PCM */
-static int write_wav(const char *path, const float *st, int frames)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return -1;
-    fwrite("RIFF", 1, 4, f);
-    put32(f, 36 + (uint32_t)frames * 4);
-    fwrite("WAVEfmt ", 1, 8, f);
-    put32(f, 16);
-    put16(f, 1);
-    put16(f, 2);
-    put32(f, SYNTH_RATE);
-    put32(f, SYNTH_RATE * 4);
-    put16(f, 4);
-    put16(f, 16);
-    fwrite("data", 1, 4, f);
-    put32(f, (uint32_t)frames * 4);
-    for (int i = 0; i < 2 * frames; i++) {
-        float x = m_clamp(st[i], -1.0f, 1.0f) * 32767.0f;
-        put16(f, (unsigned)(int16_t)(x < 0 ? x - 0.5f : x + 0.5f));
-    }
-    return fclose(f);
 }
 
 /* size of .text and .rdata of one file compiled for the release (with `flags` added), and of
@@ -153,8 +126,9 @@ int main(int argc, char **argv)
                (double)b / SYNTH_RATE, 10.0 * m_log((float)rms + 1e-20f) / m_log(10.0f),
                20.0 * m_log(peak + 1e-20f) / m_log(10.0f));
     }
-    if (wav && write_wav(wav, out, frames))
-        fprintf(stderr, "bench_synth: cannot write %s\n", wav);
+    soundtrack st = { .samples = out, .frames = frames }; /* the editor's WAV writer reads only these */
+    if (wav)
+        soundtrack_write_wav(&st, wav, 0, frames); /* reports its own errors */
     free(out);
     return 0;
 }

@@ -18,6 +18,7 @@
 #include "names.h"
 #include "offscreen.h"
 #include "pack.h"
+#include "unpack.h"
 #include "shader.h"
 #include "song.h"
 
@@ -905,7 +906,7 @@ static int measure(exporter *x, export_sizes *s)
         goto done;
     }
     s->linked = (long)len;
-    pack_filter_calls(im.img + (im.text - im.first), im.text_size);
+    unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
     if (!(cost = malloc(im.size * sizeof *cost + 1)) || !(taken = calloc(1, im.size + 1)) ||
         !(by_len = malloc(sizeof *by_len * (size_t)(x->npiece + 1))) ||
         pack_compress(im.img, im.size, &out, &n, cost))

@@ -64,19 +64,6 @@ int pack_compress(const uint8_t *in, size_t n, uint8_t **out, size_t *out_len, f
     return 0;
 }
 
-void pack_filter_calls(uint8_t *p, size_t n)
-{
-    for (size_t i = 0; i + 5 <= n; i++)
-        if (p[i] == 0xe8) {
-            uint32_t v = (uint32_t)p[i + 1] | (uint32_t)p[i + 2] << 8 | (uint32_t)p[i + 3] << 16 |
-                         (uint32_t)p[i + 4] << 24;
-            v += (uint32_t)(i + 5);
-            for (int k = 1; k <= 4; k++, v >>= 8)
-                p[i + k] = (uint8_t)v;
-            i += 4;
-        }
-}
-
 /* ---- the linked player ---- */
 
 static uint32_t rd(const uint8_t *p, int n)
@@ -187,7 +174,7 @@ int pack_main(int argc, char **argv)
         fprintf(stderr, "%s: error: %s\n", argv[1], err);
         return 1;
     }
-    pack_filter_calls(im.img + (im.text - im.first), im.text_size);
+    unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
     uint8_t *out = NULL;
     size_t n = 0;
     if (pack_compress(im.img, im.size, &out, &n, NULL)) {

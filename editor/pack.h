@@ -13,9 +13,6 @@
  * its bytes). Returns 0, or -1 when out of memory. */
 int pack_compress(const uint8_t *in, size_t n, uint8_t **out, size_t *out_len, float *cost);
 
-/* The encoder's side of unpack_unfilter_calls. */
-void pack_filter_calls(uint8_t *p, size_t n);
-
 /* A linked Win32 or Win64 player laid out as in memory, from its first section on. */
 typedef struct pack_image {
     uint8_t *img;               /* malloc'd, size bytes, image[first ..] */

@@ -128,7 +128,7 @@ int soundtrack_reload_async(soundtrack *st, const char *path)
     j->song = s;
     snprintf(j->path, sizeof j->path, "%s", path);
     j->threaded = pthread_create(&j->thread, NULL, job_run, j) == 0;
-    if (!j->threaded) /* no thread to be had: render here, as soundtrack_reload does */
+    if (!j->threaded) /* no thread to be had: render here */
         job_run(j);
     st->job = j;
     return 0;
@@ -164,20 +164,6 @@ int soundtrack_load(soundtrack *st, const char *path)
 {
     memset(st, 0, sizeof *st);
     return parse_and_render(st, path) ? -1 : 0;
-}
-
-int soundtrack_reload(soundtrack *st, const char *path)
-{
-    soundtrack *fresh = calloc(1, sizeof *fresh);
-    if (!fresh)
-        return 1;
-    int errors = parse_and_render(fresh, path);
-    if (!errors) {
-        soundtrack_free(st);
-        *st = *fresh;
-    }
-    free(fresh);
-    return errors;
 }
 
 void soundtrack_read(const soundtrack *st, int first, float *out, int n)

@@ -19,9 +19,6 @@ typedef struct soundtrack {
 
 /* parses and renders path; 0 on success, else the errors went to diag and *st is empty */
 int soundtrack_load(soundtrack *st, const char *path);
-/* re-reads path: on success the new song and samples replace the old, on errors the
- * old stay; returns the number of errors */
-int soundtrack_reload(soundtrack *st, const char *path);
 /* The editor's reload: parses path at once (errors: reported, nothing changes, the count
  * returned) and renders the new song on a thread of its own while the old one keeps
  * playing; a render still running for an earlier save is dropped. */

@@ -121,13 +121,13 @@ void unpack(unpack_model *m, const uint8_t *in, uint8_t *out, size_t n)
     }
 }
 
-void unpack_unfilter_calls(uint8_t *p, size_t n)
+void unpack_calls(uint8_t *p, size_t n, int dir)
 {
     for (size_t i = 0; i + 5 <= n; i++)
         if (p[i] == 0xe8) {
             uint32_t v = (uint32_t)p[i + 1] | (uint32_t)p[i + 2] << 8 | (uint32_t)p[i + 3] << 16 |
                          (uint32_t)p[i + 4] << 24;
-            v -= (uint32_t)(i + 5);
+            v += dir > 0 ? (uint32_t)(i + 5) : -(uint32_t)(i + 5);
             for (int k = 1; k <= 4; k++, v >>= 8)
                 p[i + k] = (uint8_t)v;
             i += 4;

@@ -56,8 +56,9 @@ void unpack_update(unpack_model *m, int bit);
 void unpack(unpack_model *m, const uint8_t *in, uint8_t *out, size_t n);
 
 /* The x86 call filter: the 32-bit operands after E8 bytes in [p, p + n) hold absolute
- * targets (position + 5 + offset) where the code has relative ones, which repeat more. */
-void unpack_unfilter_calls(uint8_t *p, size_t n);
+ * targets (position + 5 + offset) where the code has relative ones, which repeat more.
+ * dir > 0 makes them absolute (the packer), dir < 0 relative again (the stub). */
+void unpack_calls(uint8_t *p, size_t n, int dir);
 
 /* What a packed player carries (written by `hotloop pack`): its image from the first
  * section on, to be unpacked at base + first into span bytes of memory reserved at base. */

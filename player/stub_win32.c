@@ -32,7 +32,7 @@ void entry(void)
     unpack_model_init(&model, tables, bits);
     unpack(&model, unpack_data, b + u->first, u->size);
     VirtualFree(tables, 0, MEM_RELEASE);
-    unpack_unfilter_calls(b + u->text, u->text_size);
+    unpack_calls(b + u->text, u->text_size, -1);
     for (IMAGE_IMPORT_DESCRIPTOR *d = (IMAGE_IMPORT_DESCRIPTOR *)(b + u->imports); d->Name; d++) {
         const char *dll = (const char *)b + d->Name;
         HMODULE m = LoadLibraryA(dll);

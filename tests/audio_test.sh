@@ -6,9 +6,9 @@
 # plugin as the device (~/.asoundrc), the captured sound is the song from the
 # playhead on, and it jumps with the playhead when the user jumps to the next scene.
 set -u
+. tests/lib/report.sh
 build=${1:-build}
 hl="$PWD/$build/hotloop"
-pass=0 fail=0
 tmp=$(mktemp -d)
 xvfb_pid="" ed_pid=""
 cleanup() {
@@ -18,9 +18,6 @@ cleanup() {
     rm -rf "$tmp"
 }
 trap cleanup EXIT
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && sed 's/^/     | /' <<<"$2"; }
-finish() { echo "$pass passed, $fail failed"; [ "$fail" -eq 0 ]; exit $?; }
 . tests/lib/xvfb.sh
 
 # segments.py CAPTURE REFERENCE: where each stretch of the capture sits in the reference (seconds)

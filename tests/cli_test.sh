@@ -3,14 +3,12 @@
 # sequence), sheet, and bad input (broken .ini files, shaders, include cycles, bad
 # options): each must name file and line, exit non-zero, and never crash.
 set -u
+. tests/lib/report.sh
 build=${1:-build}
 hl="$PWD/$build/hotloop"
-pass=0 fail=0
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && sed 's/^/     | /' <<<"$2"; }
 
 # expect NAME RC PATTERN CMD...: exit status RC (never a signal) and stderr+stdout matching PATTERN
 expect() {
@@ -110,5 +108,4 @@ expect "pack: an ELF file" 1 "elf.exe: error: not an executable" "$hl" pack "$tm
 expect "pack: a missing file" 1 "nosuch.exe: error: cannot read" "$hl" pack "$tmp/nosuch.exe" "$tmp/out.c"
 [ ! -e "$tmp/out.c" ] && ok "pack: nothing written on errors" || bad "pack: nothing written on errors"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -6,9 +6,9 @@
 # (HOTLOOP_LEARN) binds the right bytes of a recorded HID report sequence (--hid-raw)
 # and the learned knob then drives the parameter. Without Xvfb it fails, saying why.
 set -u
+. tests/lib/report.sh
 build=${1:-build}
 case $build in /*) hl="$build/hotloop" ;; *) hl="$PWD/$build/hotloop" ;; esac
-pass=0 fail=0
 tmp=$(mktemp -d)
 xvfb_pid="" ed_pid=""
 cleanup() {
@@ -20,9 +20,6 @@ cleanup() {
 }
 trap cleanup EXIT
 
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && sed 's/^/     | /' <<<"$2"; }
-finish() { echo "$pass passed, $fail failed"; [ "$fail" -eq 0 ]; exit $?; }
 
 # --- the command line
 out=$(DISPLAY=:0 "$hl" edit --hid-raw /dev/null 2>&1); rc=$?

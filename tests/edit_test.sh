@@ -4,9 +4,9 @@
 # screenshots (of the X screen, and F12's own) show it, that a broken save keeps the
 # last good picture, and that SIGTERM quits cleanly. Without Xvfb it fails, saying why.
 set -u
+. tests/lib/report.sh
 build=${1:-build}
 hl="$PWD/$build/hotloop"
-pass=0 fail=0
 tmp=$(mktemp -d)
 xvfb_pid="" ed_pid=""
 cleanup() {
@@ -17,9 +17,6 @@ cleanup() {
 }
 trap cleanup EXIT
 
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && sed 's/^/     | /' <<<"$2"; }
-finish() { echo "$pass passed, $fail failed"; [ "$fail" -eq 0 ]; exit $?; }
 
 # --- without a display: one line, exit 1; bad options: exit 2
 out=$(env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit 2>&1); rc=$?

@@ -5,9 +5,9 @@
 # the Win32 player's window shows the Linux player's frames and its captured audio is the
 # song's render. A wine that cannot be installed or run is a failure, said so.
 set -u
+. tests/lib/report.sh
 build=${1:-build}
 hl="$PWD/$build/hotloop"
-pass=0 fail=0
 tmp=$(mktemp -d)
 xvfb_pid="" wine_pid=""
 cleanup() {
@@ -17,9 +17,6 @@ cleanup() {
     rm -rf "$tmp"
 }
 trap cleanup EXIT
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && sed 's/^/     | /' <<<"$2"; }
-finish() { echo "$pass passed, $fail failed"; [ "$fail" -eq 0 ]; exit $?; }
 . tests/lib/xvfb.sh
 rel="$tmp/rel"
 

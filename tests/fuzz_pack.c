@@ -27,8 +27,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (memcmp(back, data, size))
         abort();
     memcpy(filtered, data, size);
-    pack_filter_calls(filtered, size);
-    unpack_unfilter_calls(filtered, size);
+    unpack_calls(filtered, size, 1);
+    unpack_calls(filtered, size, -1);
     if (memcmp(filtered, data, size))
         abort();
     char err[160];

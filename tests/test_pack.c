@@ -118,9 +118,9 @@ static void test_call_filter(void **state)
     for (size_t i = 0; i < n; i++)
         p[i] = (uint8_t)(next() % 4 ? 0xe8 : next() >> 24); /* E8 bytes everywhere, also as operands */
     memcpy(q, p, n);
-    pack_filter_calls(q, n);
+    unpack_calls(q, n, 1);
     assert_true(memcmp(p, q, n) != 0);
-    unpack_unfilter_calls(q, n);
+    unpack_calls(q, n, -1);
     assert_memory_equal(p, q, n);
     /* calls to one function from many places become one repeated operand */
     memset(p, 0x90, n);
@@ -130,7 +130,7 @@ static void test_call_filter(void **state)
         memcpy(p + i + 1, &rel, 4);
     }
     memcpy(q, p, n);
-    pack_filter_calls(q, n);
+    unpack_calls(q, n, 1);
     for (size_t i = 100; i + 5 < n; i += 50) {
         uint32_t abs;
         memcpy(&abs, q + i + 1, 4);
