@@ -889,11 +889,11 @@ static void by_object(exporter *x, const pack_image *im, const float *cost, expo
         fclose(f);
 }
 
-/* Packs demo.raw.exe again (as `hotloop pack` did for the build: the same bytes) to see
- * what each part of it costs packed: the frozen data is found in the image by content. */
+/* What each part of demo.raw.exe cost packed, from the costs `hotloop pack` wrote beside
+ * packed.win32.c: the frozen data is found in the image by content. */
 static int measure(exporter *x, export_sizes *s)
 {
-    char path[PATH_MAX + 16], err[160];
+    char path[PATH_MAX + 32], err[160];
     size_t len = 0, n = 0;
     snprintf(path, sizeof path, "%s/demo.raw.exe", x->out);
     uint8_t *f = (uint8_t *)fsio_read(NULL, path, &len), *out = NULL, *taken = NULL;
@@ -907,10 +907,23 @@ static int measure(exporter *x, export_sizes *s)
     }
     s->linked = (long)len;
     unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
-    if (!(cost = malloc(im.size * sizeof *cost + 1)) || !(taken = calloc(1, im.size + 1)) ||
-        !(by_len = malloc(sizeof *by_len * (size_t)(x->npiece + 1))) ||
-        pack_compress(im.img, im.size, &out, &n, cost))
+    snprintf(path, sizeof path, "%s/packed.win32.costs", x->out);
+    size_t clen = 0;
+    uint32_t head[2];
+    if (!(out = (uint8_t *)fsio_read(NULL, path, &clen)) || clen != sizeof head + im.size * sizeof *cost) {
+        diag_error(path, 0, "the packer's costs are missing or do not match the player");
         goto done;
+    }
+    memcpy(head, out, sizeof head);
+    n = head[1];
+    if (head[0] != im.size) {
+        diag_error(path, 0, "the packer's costs do not match the player");
+        goto done;
+    }
+    if (!(cost = malloc(im.size * sizeof *cost + 1)) || !(taken = calloc(1, im.size + 1)) ||
+        !(by_len = malloc(sizeof *by_len * (size_t)(x->npiece + 1))))
+        goto done;
+    memcpy(cost, out + sizeof head, im.size * sizeof *cost);
     double bits = 0;
     for (size_t i = im.text - im.first; i < im.text - im.first + im.text_size && i < im.size; i++)
         bits += cost[i];
@@ -1019,8 +1032,8 @@ static int build_players(exporter *x)
         return -1;
     }
     self[n] = 0;
-    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' >&2",
-             x->o->src_root, x->out, self);
+    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' PACKFLAGS='%s' >&2",
+             x->o->src_root, x->out, self, x->o->best ? "--best" : "");
     if (system(cmd) != 0) {
         fprintf(stderr, "hotloop: error: building the players failed (above)\n");
         return -1;

@@ -15,6 +15,7 @@ typedef struct export_opts {
     const char *out;       /* NULL: SRC_ROOT/build/release */
     int check_size;        /* check frames' width (height = width * 9 / 16); 0: 320 */
     long budget;           /* bytes demo.exe may have; 0: EXPORT_BUDGET */
+    int best;              /* pack demo.exe with a search for its own contexts (minutes) */
 } export_opts;
 
 /* where the bytes of demo.exe go: as linked (demo.raw.exe) and as packed into demo.exe */

@@ -47,15 +47,17 @@ static const char usage[] =
     "  sheet [--project DIR] [--every S] [--cols N] [--size WxH] --out FILE.png\n"
     "                       a contact sheet: one frame every S seconds (default 8) in one PNG\n"
     "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n"
-    "  export [DIR] [--out OUTDIR] [--budget BYTES]\n"
+    "  export [DIR] [--out OUTDIR] [--budget BYTES] [--best]\n"
     "                       freezes the project into OUTDIR/demo.exe (Win32, no C runtime, packed) and\n"
     "                       OUTDIR/demo (Linux, for checks), default build/release; prints where\n"
-    "                       the bytes go; fails over the budget (default 128k; 64k, 4096, ...)\n"
+    "                       the bytes go; fails over the budget (default 128k; 64k, 4096, ...);\n"
+    "                       --best: packs tighter, searching the packer's contexts (minutes)\n"
     "  import-midi FILE.mid [--out SONG.txt]\n"
     "                       a Standard MIDI File as song text (docs/song.md), on stdout by default\n"
-    "  pack PLAYER.exe OUT.c\n"
+    "  pack [--best] [--costs FILE] PLAYER.exe OUT.c\n"
     "                       compresses a player linked at a fixed address into C source for the\n"
-    "                       unpacking stub (a step of export; docs/export.md)\n"
+    "                       unpacking stub (a step of export; docs/export.md); --best searches for\n"
+    "                       the file's own contexts first, --costs writes each byte's cost in bits\n"
     "\n"
     "  --project defaults to the bundled demo. --size defaults to 640x360, --samples to 4.\n"
     "  --help, --version\n"
@@ -562,6 +564,8 @@ static int cmd_export(int argc, char **argv)
                 return bad_usage("--budget wants bytes or KiB (65536, 64k; at least 1k), got '%s'", argv[i]);
             e.budget = (long)v;
         }
+        else if (!strcmp(argv[i], "--best"))
+            e.best = 1;
         else if (argv[i][0] == '-')
             return bad_usage("unknown option '%s'", argv[i]);
         else if (!e.project)

@@ -1,6 +1,7 @@
 /* pack: see pack.h. The encoder runs engine/unpack.c's model, the same code the decoder
  * runs, and codes each bit with the arithmetic coder the decoder mirrors. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,7 +9,9 @@
 #include "unpack.h"
 #include "fsio.h"
 
-int pack_compress(const uint8_t *in, size_t n, uint8_t **out, size_t *out_len, float *cost)
+const uint8_t pack_default_masks[UNPACK_MODELS] = UNPACK_MASKS;
+
+int pack_compress(const uint8_t *in, size_t n, const uint8_t *masks, uint8_t **out, size_t *out_len, float *cost)
 {
     /* arithmetic coding never grows a byte by more than a bit or so */
     size_t cap = n + n / 8 + 16, k = 0;
@@ -20,7 +23,7 @@ int pack_compress(const uint8_t *in, size_t n, uint8_t **out, size_t *out_len, f
         free(o), free(m), free(tables);
         return -1;
     }
-    unpack_model_init(m, tables, bits);
+    unpack_model_init(m, tables, bits, masks);
     uint32_t lo = 0, hi = 0xffffffffu;
     for (size_t i = 0; i < n; i++) {
         double spent = 0;
@@ -62,6 +65,73 @@ int pack_compress(const uint8_t *in, size_t n, uint8_t **out, size_t *out_len, f
     free(m), free(tables);
     *out = o, *out_len = k;
     return 0;
+}
+
+/* ---- the search for a file's own masks ---- */
+
+typedef struct trial {
+    const uint8_t *in;
+    size_t n, len;
+    uint8_t mask[UNPACK_MODELS];
+    int failed;
+} trial;
+
+static void *run_trial(void *arg)
+{
+    trial *t = arg;
+    uint8_t *out = NULL;
+    t->failed = pack_compress(t->in, t->n, t->mask, &out, &t->len, NULL) != 0;
+    free(out);
+    return NULL;
+}
+
+/* Each round tries, for each model in turn, its mask with each of the 8 bits flipped (all 8
+ * at once, on as many threads) and keeps the best if it packs smaller; rounds go on until one
+ * changes nothing. A few hundred packs: minutes for a demo's player. */
+long pack_search(const uint8_t *in, size_t n, uint8_t *masks, int rounds, pack_progress progress, void *user)
+{
+    trial t[8];
+    pthread_t th[8];
+    int started[8];
+    for (int j = 0; j < 8; j++)
+        t[j] = (trial){ .in = in, .n = n };
+    memcpy(t[0].mask, masks, UNPACK_MODELS);
+    run_trial(&t[0]);
+    if (t[0].failed)
+        return -1;
+    long best = (long)t[0].len;
+    int changed = 1, done = 0, total = rounds * UNPACK_MODELS;
+    for (int r = 0; r < rounds && changed; r++) {
+        changed = 0;
+        for (int k = 0; k < UNPACK_MODELS; k++, done++) {
+            if (progress)
+                progress(user, done, total, best);
+            for (int j = 0; j < 8; j++) {
+                memcpy(t[j].mask, masks, UNPACK_MODELS);
+                t[j].mask[k] ^= (uint8_t)(1u << j);
+                started[j] = !pthread_create(&th[j], NULL, run_trial, &t[j]);
+                if (!started[j])
+                    run_trial(&t[j]);
+            }
+            int pick = -1, failed = 0;
+            for (int j = 0; j < 8; j++) {
+                if (started[j])
+                    pthread_join(th[j], NULL);
+                failed |= t[j].failed;
+                if (!t[j].failed && (long)t[j].len < best)
+                    best = (long)t[j].len, pick = j;
+            }
+            if (failed)
+                return -1;
+            if (pick >= 0) {
+                masks[k] = t[pick].mask[k];
+                changed = 1;
+            }
+        }
+    }
+    if (progress)
+        progress(user, total, total, best);
+    return best;
 }
 
 /* ---- the linked player ---- */
@@ -149,16 +219,45 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
 #undef FAIL
 }
 
+static void print_progress(void *user, int done, int total, long best)
+{
+    fprintf(stderr, "\r%s: searching the model's contexts %3d%%, %ld bytes", (const char *)user,
+            100 * done / total, best);
+    if (done == total)
+        fputc('\n', stderr);
+}
+
+/* what `--costs` writes: the image's bytes and the packed ones (uint32), then each image
+ * byte's cost in bits (float), all in this machine's byte order */
+static int write_costs(const char *path, size_t n, size_t len, const float *cost)
+{
+    FILE *f = fopen(path, "wb");
+    uint32_t head[2] = { (uint32_t)n, (uint32_t)len };
+    int bad = !f || fwrite(head, sizeof head, 1, f) != 1 || (n && fwrite(cost, sizeof *cost, n, f) != n);
+    return (f && fclose(f)) || bad ? -1 : 0;
+}
+
 int pack_main(int argc, char **argv)
 {
-    if (argc != 3) {
-        fprintf(stderr, "usage: hotloop pack PLAYER.exe OUT.c\n");
+    const char *costs = NULL, *files[2] = { NULL, NULL };
+    int best = 0, nfiles = 0, usage = 0;
+    for (int i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--best"))
+            best = 1;
+        else if (!strcmp(argv[i], "--costs") && i + 1 < argc)
+            costs = argv[++i];
+        else if (argv[i][0] == '-' || nfiles == 2)
+            usage = 1;
+        else
+            files[nfiles++] = argv[i];
+    if (usage || nfiles != 2) {
+        fprintf(stderr, "usage: hotloop pack [--best] [--costs FILE] PLAYER.exe OUT.c\n");
         return 2;
     }
     size_t len = 0;
-    uint8_t *f = (uint8_t *)fsio_read(NULL, argv[1], &len);
+    uint8_t *f = (uint8_t *)fsio_read(NULL, files[0], &len);
     if (!f) {
-        fprintf(stderr, "%s: error: cannot read\n", argv[1]);
+        fprintf(stderr, "%s: error: cannot read\n", files[0]);
         return 1;
     }
     char err[160];
@@ -171,23 +270,29 @@ int pack_main(int argc, char **argv)
         rc = -1;
     }
     if (rc) {
-        fprintf(stderr, "%s: error: %s\n", argv[1], err);
+        fprintf(stderr, "%s: error: %s\n", files[0], err);
         return 1;
     }
     unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
-    uint8_t *out = NULL;
+    uint8_t mask[UNPACK_MODELS], *out = NULL;
+    memcpy(mask, pack_default_masks, sizeof mask);
     size_t n = 0;
-    if (pack_compress(im.img, im.size, &out, &n, NULL)) {
-        free(im.img);
-        fprintf(stderr, "%s: error: out of memory\n", argv[1]);
+    float *cost = costs ? malloc(im.size * sizeof *cost + 1) : NULL;
+    if ((costs && !cost) || (best && pack_search(im.img, im.size, mask, 4, print_progress, (void *)files[0]) < 0) ||
+        pack_compress(im.img, im.size, mask, &out, &n, cost)) {
+        free(im.img), free(cost);
+        fprintf(stderr, "%s: error: out of memory\n", files[0]);
         return 1;
     }
-    FILE *o = fopen(argv[2], "w");
+    FILE *o = fopen(files[1], "w");
     if (o) {
-        fprintf(o, "/* %s packed by hotloop pack: %zu bytes of image in %zu */\n#include \"unpack.h\"\n\n", argv[1],
+        fprintf(o, "/* %s packed by hotloop pack: %zu bytes of image in %zu */\n#include \"unpack.h\"\n\n", files[0],
                 im.size, n);
-        fprintf(o, "const unpack_image unpack_info = { %#llxu, %uu, %uu, %zuu, %uu, %uu, %uu, %uu };\n",
+        fprintf(o, "const unpack_image unpack_info = { %#llxu, %uu, %uu, %zuu, %uu, %uu, %uu, %uu, {",
                 (unsigned long long)im.base, im.span, im.first, im.size, im.text, im.text_size, im.imports, im.entry);
+        for (int k = 0; k < UNPACK_MODELS; k++)
+            fprintf(o, "%s%#x", k ? ", " : " ", mask[k]);
+        fprintf(o, " } };\n");
         /* the player's memory, from its first section on: demo.exe's first section (player/stub.ld) */
         fprintf(o, "__asm__(\".section .bss$image,\\\"bw\\\"\\n\\t.space %u\\n\\t.text\\n\");\n\n",
                 im.span - im.first);
@@ -197,10 +302,13 @@ int pack_main(int argc, char **argv)
         fprintf(o, "\n};\n");
     }
     if (!o || fclose(o)) {
-        fprintf(stderr, "%s: error: cannot write\n", argv[2]);
+        fprintf(stderr, "%s: error: cannot write\n", files[1]);
+        rc = 1;
+    } else if (costs && write_costs(costs, im.size, n, cost)) {
+        fprintf(stderr, "%s: error: cannot write\n", costs);
         rc = 1;
     }
-    free(out);
+    free(out), free(cost);
     free(im.img);
     return rc;
 }

@@ -7,11 +7,22 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "unpack.h"
 
-/* Compresses n bytes. *out (malloc'd, *out_len bytes) unpacks with unpack(); cost, if not
- * NULL, receives n entries: the bits spent on each input byte (a match's bits spread over
- * its bytes). Returns 0, or -1 when out of memory. */
-int pack_compress(const uint8_t *in, size_t n, uint8_t **out, size_t *out_len, float *cost);
+/* The context masks the packer uses unless told otherwise (UNPACK_MASKS) */
+extern const uint8_t pack_default_masks[UNPACK_MODELS];
+
+/* Compresses n bytes with the model's context masks (UNPACK_MODELS of them). *out (malloc'd,
+ * *out_len bytes) unpacks with unpack() and the same masks; cost, if not NULL, receives n
+ * entries: the bits spent on each input byte. Returns 0, or -1 when out of memory. */
+int pack_compress(const uint8_t *in, size_t n, const uint8_t *masks, uint8_t **out, size_t *out_len, float *cost);
+
+/* Looks for the masks that pack these n bytes smallest, from masks on (changed in place):
+ * up to `rounds` rounds of trying each model's mask with each bit flipped. progress, if not
+ * NULL, hears how far it is (done of total) and the best size so far. Returns that packed
+ * size, or -1 when out of memory. */
+typedef void (*pack_progress)(void *user, int done, int total, long best);
+long pack_search(const uint8_t *in, size_t n, uint8_t *masks, int rounds, pack_progress progress, void *user);
 
 /* A linked Win32 or Win64 player laid out as in memory, from its first section on. */
 typedef struct pack_image {
@@ -29,7 +40,9 @@ typedef struct pack_image {
 /* Reads a linked PE file into im. Errors (not a PE, relocations, TLS, ...) go to err. */
 int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t errn);
 
-/* hotloop pack IN.exe OUT.c: writes the packed image of IN as C source for the stub. */
+/* hotloop pack [--best] [--costs FILE] IN.exe OUT.c: writes the packed image of IN as C
+ * source for the stub; --best searches for the file's own masks first (pack_search), --costs
+ * writes what each byte cost (for the export's size report). */
 int pack_main(int argc, char **argv);
 
 #endif

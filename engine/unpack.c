@@ -15,12 +15,14 @@ static int squash(int d)
     return (t[i] * (128 - w) + t[i + 1] * w + 64) >> 7;
 }
 
-void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits)
+void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits, const uint8_t *mask)
 {
     m->t = tables;
     m->bits = bits;
     m->hist[0] = m->hist[1] = 0;
     m->c = 1;
+    for (int k = 0; k < UNPACK_MODELS; k++)
+        m->mask[k] = mask[k];
     for (int i = 0; i < 256; i++)
         for (int k = 0; k < UNPACK_MODELS; k++)
             m->w[i][k] = m->w2[i][k] = 1 << 14;
@@ -80,19 +82,14 @@ void unpack_update(unpack_model *m, int bit)
         m->hist[0] = m->hist[0] << 8 | (uint8_t)m->c;
         m->c = 1;
     }
-    /* the contexts: orders 0, 1, 2, 3, 4 and 6; and sparse ones: byte 2, bytes 1 and 3,
-     * bytes 3 and 4, bytes 5 to 8 (operands and strides of x86 code and of tables) */
-    uint32_t h0 = m->hist[0], h1 = m->hist[1];
-    m->ctx[0] = 0;
-    m->ctx[1] = (h0 & 0xff) + 0x100;
-    m->ctx[2] = (h0 & 0xffff) * 0x9e3779b1u + 2;
-    m->ctx[3] = (h0 & 0xffffff) * 0x85ebca6bu + 3;
-    m->ctx[4] = h0 * 0xc2b2ae35u + 4;
-    m->ctx[5] = ((h1 & 0xffff) * 0x27d4eb2fu ^ h0) * 0x165667b1u + 5;
-    m->ctx[6] = (h0 & 0xff00) * 0x9e3779b1u + 6;
-    m->ctx[7] = (h0 & 0xff00ff) * 0x85ebca6bu + 7;
-    m->ctx[8] = (h0 & 0xffff0000u) * 0x2545f491u + 8;
-    m->ctx[9] = h1 * 0x68e31da4u + 9;
+    /* each context: the model's number and the bytes its mask takes, hashed */
+    for (int k = 0; k < UNPACK_MODELS; k++) {
+        uint32_t h = (uint32_t)k * 0x3c6ef372u + m->mask[k];
+        for (int j = 0; j < 8; j++)
+            if (m->mask[k] >> j & 1)
+                h = (h + (m->hist[j >> 2] >> 8 * (j & 3) & 0xff) + 1) * 0x9e3779b1u;
+        m->ctx[k] = h;
+    }
 }
 
 void unpack(unpack_model *m, const uint8_t *in, uint8_t *out, size_t n)

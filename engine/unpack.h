@@ -2,11 +2,13 @@
  * real one compressed by editor/pack.c with the model below, after an x86 call filter.
  *
  * The model mixes contexts, bit by bit, as the demoscene's packers do: ten context
- * models (the previous 0, 1, 2, 3, 4 and 6 bytes, and four sparse ones for the operands of
- * x86 code and the strides of tables) each predict the next bit from a table of adaptive
- * probabilities, and two mixers (weights chosen by the byte's bits so far and by the byte
+ * models each predict the next bit from a table of adaptive probabilities, and two mixers (weights chosen by the byte's bits so far and by the byte
  * before, learned as they go) join their predictions in the logistic domain; a binary
- * arithmetic coder then spends -log2 p bits on each bit.
+ * arithmetic coder then spends -log2 p bits on each bit. A model's context is the byte's
+ * bits so far and some of the 8 bytes before it, chosen by a mask (bit j: the byte j + 1
+ * back), so one model can see the last bytes in order and another the operands of x86 code
+ * or the strides of tables. The packer picks the masks (UNPACK_MASKS, or a search for the
+ * file's own with `hotloop pack --best`) and stores them with the data.
  * Encoder and decoder run this one model, so it is written once, here. All integer: every
  * build predicts the same. Freestanding: no C library, no allocation (the tables are the
  * caller's zeroed memory). */
@@ -17,6 +19,10 @@
 #include <stdint.h>
 
 #define UNPACK_MODELS 10
+/* The default masks, found by pack_search on the bundled demo's player, good for x86 code
+ * at large: the previous 0, 1 and 2 bytes; then bytes 2 and 3; 1, 4 and 5; 2, 6 and 8; 2;
+ * 1 and 3; 3 and 4; 1, 3, 7 and 8 (counting back from the newest, 1). */
+#define UNPACK_MASKS { 0x00, 0x01, 0x03, 0x06, 0x19, 0xa2, 0x02, 0x05, 0x0c, 0xc5 }
 /* Slots per model: 2^bits, at least 16 per byte to code (a slot per (context, bit) seen,
  * hashed, and room against collisions), 2^22 at most: 80 MiB of tables for the demo. */
 static inline unsigned unpack_table_bits(size_t n)
@@ -34,6 +40,7 @@ typedef struct unpack_model {
     uint16_t *t;                   /* slots: probability << 4 | count, 0 meaning 1/2 and none */
     uint32_t bits;                 /* unpack_table_bits */
     uint32_t hist[2];              /* the last 8 bytes, newest in the low byte of hist[0] */
+    uint8_t mask[UNPACK_MODELS];   /* the bytes each model's context takes */
     uint32_t ctx[UNPACK_MODELS];   /* each model's context hash for this byte */
     uint32_t slot[UNPACK_MODELS];  /* the slots of the bit being coded */
     int32_t st[UNPACK_MODELS];     /* their predictions, stretched */
@@ -44,8 +51,9 @@ typedef struct unpack_model {
     int16_t stretch[4096];
 } unpack_model;
 
-/* tables: UNPACK_TABLE_BYTES(bits) of zeroed memory, bits = unpack_table_bits(bytes to code) */
-void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits);
+/* tables: UNPACK_TABLE_BYTES(bits) of zeroed memory, bits = unpack_table_bits(bytes to code);
+ * mask: UNPACK_MODELS context masks, the packer's */
+void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits, const uint8_t *mask);
 /* P(next bit = 1) in 1..4095 */
 int unpack_predict(unpack_model *m);
 /* learns the bit just predicted */
@@ -67,6 +75,7 @@ typedef struct unpack_image {
     uint32_t span, first, size;
     uint32_t text, text_size;   /* the call filter's range */
     uint32_t imports, entry;    /* RVAs */
+    uint8_t mask[UNPACK_MODELS]; /* the model's context masks */
 } unpack_image;
 extern const unpack_image unpack_info;
 extern const uint8_t unpack_data[];

@@ -45,9 +45,19 @@ $(RELEASE)/demo.raw.exe: $(WIN_OBJ) $(RELEASE)/frozen.win32.o
 	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,--image-base,$(PACK_BASE_WIN32) -Wl,-Map,$(@:.exe=.map) \
 	    -o $@ $^ $(WIN_LIBS)
 
-# the packed data follows the model: a change to engine/unpack.* packs again
-$(RELEASE)/packed.win32.c: $(RELEASE)/demo.raw.exe engine/unpack.c engine/unpack.h
-	$(PACKER) pack $< $@
+# the packer's options (PACKFLAGS=--best searches for the player's own contexts: minutes);
+# kept in a file so that changing them packs again
+PACKFLAGS ?=
+$(RELEASE)/pack.flags: FORCE
+	@mkdir -p $(dir $@)
+	@echo '$(PACKFLAGS)' | cmp -s - $@ || echo '$(PACKFLAGS)' > $@
+FORCE:
+.PHONY: FORCE
+
+# the packed data follows the model: a change to engine/unpack.* packs again. Each byte's
+# cost goes beside it, for the export's size report.
+$(RELEASE)/packed.win32.c: $(RELEASE)/demo.raw.exe engine/unpack.c engine/unpack.h $(RELEASE)/pack.flags
+	$(PACKER) pack $(PACKFLAGS) --costs $(@:.c=.costs) $< $@
 
 # the stub's own loops stay loops (it has no memset to call)
 STUB_CFLAGS = -fno-tree-loop-distribute-patterns -fno-builtin
@@ -97,8 +107,8 @@ $(RELEASE)/demo.raw64.exe: $(WIN64_OBJ) $(RELEASE)/frozen.win64.o
 	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -Wl,--image-base,$(PACK_BASE_WIN64) \
 	    -o $@ $^ $(WIN_LIBS)
 
-$(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe engine/unpack.c engine/unpack.h
-	$(PACKER) pack $< $@
+$(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe engine/unpack.c engine/unpack.h $(RELEASE)/pack.flags
+	$(PACKER) pack $(PACKFLAGS) $< $@
 $(RELEASE)/stub.win64.o: player/stub_win32.c engine/unpack.h
 	$(WIN64_CC) $(WIN64_CFLAGS) $(STUB_CFLAGS) -c $< -o $@
 $(RELEASE)/unpack.win64.o: engine/unpack.c engine/unpack.h

@@ -101,6 +101,8 @@ expect "export: a bad --budget" 2 'budget wants bytes or KiB' "$hl" export --bud
 
 # --- the packer on its own: bad input is named, never a crash
 expect "pack: usage" 2 'usage: hotloop pack' "$hl" pack
+expect "pack: an unknown option" 2 'usage: hotloop pack' "$hl" pack --fast a.exe b.c
+expect "pack: --costs without a file" 2 'usage: hotloop pack' "$hl" pack a.exe b.c --costs
 printf 'not a program\n' >"$tmp/not.exe"
 expect "pack: not a PE file" 1 "not.exe: error: not an executable" "$hl" pack "$tmp/not.exe" "$tmp/out.c"
 head -c 200 /bin/ls >"$tmp/elf.exe"

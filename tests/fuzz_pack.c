@@ -1,5 +1,5 @@
 /* fuzz_pack: libFuzzer target for the exe packer. Any input packed and unpacked comes back
- * byte for byte, the unpacker reading only the packed bytes (an exact-size copy under ASan);
+ * byte for byte, whatever the context masks, the unpacker reading only the packed bytes (an exact-size copy under ASan);
  * the call filter is undone exactly; the PE reader takes the input as a file and answers.
  * Built and run by scripts/fuzz.sh. */
 #include <stdint.h>
@@ -12,7 +12,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     uint8_t *packed = NULL, *exact, *back = malloc(size + 1), *filtered = malloc(size + 1);
     size_t len = 0;
-    if (!back || !filtered || pack_compress(data, size, &packed, &len, NULL))
+    /* the input's first bytes serve as the context masks too: any masks must round-trip */
+    const uint8_t *mask = size >= UNPACK_MODELS ? data : pack_default_masks;
+    if (!back || !filtered || pack_compress(data, size, mask, &packed, &len, NULL))
         abort();
     if (!(exact = malloc(len)))
         abort();
@@ -21,7 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint16_t *tables = calloc(1, UNPACK_TABLE_BYTES(unpack_table_bits(size)));
     if (!tables)
         abort();
-    unpack_model_init(&m, tables, unpack_table_bits(size));
+    unpack_model_init(&m, tables, unpack_table_bits(size), mask);
     unpack(&m, exact, back, size);
     free(tables);
     if (memcmp(back, data, size))

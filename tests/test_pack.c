@@ -1,6 +1,7 @@
 /* test_pack: the exe packer (editor/pack.c) against the release's unpacker (engine/unpack.c):
  * every input comes back byte for byte (the unpacker reading no byte past the packed data),
- * inputs with structure come out smaller, the per-byte costs add up to the packed size,
+ * inputs with structure come out smaller, the context search finds what a
+ * stride needs, the per-byte costs add up to the packed size,
  * the call filter is undone exactly, and the PE reader takes a player apart or says why not. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -17,20 +18,20 @@
 static uint32_t rng = 12345;
 static uint32_t next(void) { return rng = rng * 1664525u + 1013904223u; }
 
-/* packs and unpacks; returns the packed size */
-static size_t roundtrip(const uint8_t *in, size_t n)
+/* packs and unpacks with the given context masks; returns the packed size */
+static size_t roundtrip_masks(const uint8_t *in, size_t n, const uint8_t *masks)
 {
     uint8_t *packed = NULL;
     size_t len = 0;
     float *cost = malloc(n * sizeof *cost + 1);
-    assert_int_equal(pack_compress(in, n, &packed, &len, cost), 0);
+    assert_int_equal(pack_compress(in, n, masks, &packed, &len, cost), 0);
     /* an exact-size copy: under ASan a read past the end is an error */
     uint8_t *exact = malloc(len), *back = malloc(n + 1);
     memcpy(exact, packed, len);
     static unpack_model m;
     uint16_t *tables = calloc(1, UNPACK_TABLE_BYTES(unpack_table_bits(n))); /* fresh zero pages: only those touched cost */
     assert_non_null(tables);
-    unpack_model_init(&m, tables, unpack_table_bits(n));
+    unpack_model_init(&m, tables, unpack_table_bits(n), masks);
     unpack(&m, exact, back, n);
     free(tables);
     assert_memory_equal(back, in, n);
@@ -44,6 +45,8 @@ static size_t roundtrip(const uint8_t *in, size_t n)
     free(packed), free(exact), free(back), free(cost);
     return len;
 }
+
+static size_t roundtrip(const uint8_t *in, size_t n) { return roundtrip_masks(in, n, pack_default_masks); }
 
 static void test_small_inputs(void **state)
 {
@@ -108,6 +111,30 @@ static void test_text(void **state)
     size_t len = roundtrip(buf, n);
     printf("  editor/pack.c: %zu -> %zu bytes\n", n, len);
     assert_true(len < n / 3);
+}
+
+/* records of four bytes, each byte following from the one four back: only a model whose mask
+ * takes that byte (bit 3) sees it, and the search must find one, starting from none */
+static void test_search(void **state)
+{
+    (void)state;
+    size_t n = 6000;
+    uint8_t *p = malloc(n), masks[UNPACK_MODELS] = { 0 };
+    for (size_t i = 0; i < n; i++)
+        p[i] = (uint8_t)(i < 4 ? next() >> 24 : (p[i - 4] * 7 + 13) ^ (next() % 16 ? 0 : next() >> 29));
+    size_t before = roundtrip_masks(p, n, masks);
+    long after = pack_search(p, n, masks, 2, NULL, NULL);
+    int sees = 0;
+    for (int k = 0; k < UNPACK_MODELS; k++)
+        sees |= masks[k] & 8;
+    printf("  stride 4: %zu bytes with order 0 only, %ld after the search\n", before, after);
+    assert_true(sees);
+    assert_true(after > 0 && (size_t)after < before / 2);
+    assert_int_equal(roundtrip_masks(p, n, masks), (size_t)after); /* what it found unpacks */
+    /* from the defaults, it never ends worse than it started */
+    memcpy(masks, pack_default_masks, sizeof masks);
+    assert_true((size_t)pack_search(p, n, masks, 1, NULL, NULL) <= roundtrip(p, n));
+    free(p);
 }
 
 static void test_call_filter(void **state)
@@ -242,6 +269,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_small_inputs),  cmocka_unit_test(test_random_does_not_grow_much),
         cmocka_unit_test(test_runs_and_repeats), cmocka_unit_test(test_text),
+        cmocka_unit_test(test_search),
         cmocka_unit_test(test_call_filter),   cmocka_unit_test(test_pe_reader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
