@@ -114,6 +114,8 @@ int sim_current_step(const sim *s)
     return s->cur;
 }
 
+int sim_recorded(const sim *s) { return s->ncheck ? (s->ncheck - 1) * s->d.checkpoint_every : -1; }
+
 void sim_invalidate(sim *s, int step)
 {
     if (step < 0) {

@@ -43,6 +43,10 @@ int sim_step_of_time(const sim *s, float t);
 /* The step the working state is at; -1 before the first seek or after an invalidation. */
 int sim_current_step(const sim *s);
 
+/* The last step a checkpoint holds (seeks up to K steps past it simulate at most K steps),
+ * or -1 when none is recorded. */
+int sim_recorded(const sim *s);
+
 /* Drops what depends on steps after step (the inputs changed from there on);
  * step < 0 drops everything, step 0's state included, and runs init again. */
 void sim_invalidate(sim *s, int step);

@@ -4,6 +4,10 @@
 #include "physics.h"
 #include "scene.h"
 #include "sim.h"
+#ifndef HL_PLAYER
+#include <stdlib.h>
+#include <string.h>
+#endif
 
 #define SIM_DT (1.0f / 60.0f)
 #define SIM_LENGTH 48.0f
@@ -25,7 +29,9 @@ enum {
     P_GRAVITY, P_RESTITUTION, P_BALL_RESTITUTION, P_FRICTION,
     P_BALL_SAT, P_BALL_VAL, P_BALL_LOD_DIST, P_CYL_COLOR, P_CAP_COLOR, P_CAP_ALPHA,
     P_LIGHT_POS, P_FOG_COLOR, P_FLOOR_RADIUS,
-    P_COUNT
+    P_COUNT,
+    /* the simulation's inputs: the rest only change how it is drawn */
+    P_SIM_FIRST = P_GROW, P_SIM_COUNT = P_FRICTION + 1 - P_GROW
 };
 
 static const char *const param_names[P_COUNT] = {
@@ -51,6 +57,9 @@ typedef struct physics_state {
     ball_batch near, far;   /* scratch for draw_balls */
     program *lit, *balls, *glass, *floorp, *mask;
     GLint loc_ball, loc_ball_col;   /* of the balls program in use this frame */
+#ifndef HL_PLAYER
+    param seen[P_SIM_COUNT];        /* the simulation's inputs as simulated (keys: our copies) */
+#endif
 } physics_state;
 
 /* a cylinder's place and full size, from the layout parameters (constant in time) */
@@ -164,6 +173,50 @@ static void world_step(void *state, int step, void *user)
     phys_step(&ws->w, SIM_DT);
 }
 
+#ifndef HL_PLAYER
+/* The first time from which two versions of a parameter may evaluate differently, or -1 if
+ * they never do: tracks interpolate between neighbouring keys, so up to the key before the
+ * first that changed, nothing did. */
+static float first_change(const param *a, const param *b)
+{
+    if (a->type != b->type || (a->nkeys == 0) != (b->nkeys == 0))
+        return 0.0f;
+    if (a->nkeys == 0)
+        return memcmp(a->value, b->value, sizeof a->value) ? 0.0f : -1.0f;
+    int i = 0;
+    for (; i < a->nkeys && i < b->nkeys; i++) {
+        const track_key *x = &a->keys[i], *y = &b->keys[i];
+        if (x->time != y->time || x->mode != y->mode || memcmp(x->value, y->value, sizeof x->value))
+            break;
+    }
+    if (i == a->nkeys && i == b->nkeys)
+        return -1.0f;
+    return i ? a->keys[i - 1].time : 0.0f;
+}
+
+/* keeps a copy of the simulation's inputs (keys included); -1 when out of memory */
+static int remember(physics_state *s, int i, const param *p)
+{
+    track_key *keys = NULL;
+    if (p->nkeys && !(keys = malloc(sizeof *keys * (size_t)p->nkeys)))
+        return -1;
+    if (p->nkeys)
+        memcpy(keys, p->keys, sizeof *keys * (size_t)p->nkeys);
+    free(s->seen[i].keys);
+    s->seen[i] = *p;
+    s->seen[i].keys = keys;
+    return 0;
+}
+
+static void forget(physics_state *s)
+{
+    for (int i = 0; i < P_SIM_COUNT; i++) {
+        free(s->seen[i].keys);
+        s->seen[i] = (param){ .nkeys = -1 }; /* differs from any parameter */
+    }
+}
+#endif
+
 static vec3 hsv(float h, float sat, float val)
 {
     h = m_fract(h) * 6.0f;
@@ -217,6 +270,12 @@ static int init(scene_ctx *c)
     });
     if (!s->sim)
         return -1;
+#ifndef HL_PLAYER
+    forget(s);
+    for (int i = 0; i < P_SIM_COUNT; i++)
+        if (remember(s, i, &c->params.items[s->h[P_SIM_FIRST + i]]))
+            s->seen[i].nkeys = -1;
+#endif
     /* run the whole scene once so every checkpoint exists: any later seek then costs
      * at most 30 steps (~8 ms) instead of a re-simulation from the start */
     sim_seek(s->sim, (int)(c->length / SIM_DT) + 1);
@@ -458,6 +517,9 @@ static void release(scene_ctx *c)
     physics_state *s = c->state;
     sim_destroy(s->sim);
     s->sim = NULL;
+#ifndef HL_PLAYER
+    forget(s);
+#endif
     mesh_release(&s->ball);
     mesh_release(&s->ball_mid);
     mesh_release(&s->ball_lo);
@@ -466,13 +528,35 @@ static void release(scene_ctx *c)
     mesh_release(&s->floor);
 }
 
-/* reloaded parameters: layout, growth and emission tracks may all differ, so re-simulate */
+#ifndef HL_PLAYER
+/* Edited or reloaded parameters: the simulation runs again from the first time an input of it
+ * changed; an edit to the camera, the colours or the light keeps every step simulated. */
 static void changed(scene_ctx *c)
 {
     physics_state *s = c->state;
-    if (s->sim)
+    if (!s->sim)
+        return;
+    float from = -1.0f;
+    for (int i = 0; i < P_SIM_COUNT; i++) {
+        const param *p = &c->params.items[s->h[P_SIM_FIRST + i]];
+        float t = s->seen[i].nkeys < 0 ? 0.0f : first_change(&s->seen[i], p);
+        if (t < 0.0f)
+            continue;
+        /* read at time 0 only, all but the growth and the emission rate change from the start */
+        if (P_SIM_FIRST + i != P_GROW && P_SIM_FIRST + i != P_EMIT_RATE)
+            t = 0.0f;
+        from = from < 0.0f || t < from ? t : from;
+        if (remember(s, i, p))
+            s->seen[i].nkeys = -1, from = 0.0f;
+    }
+    if (from == 0.0f)
         sim_invalidate(s->sim, -1);
+    else if (from > 0.0f) /* the step before, in case of rounding: the state there is still good */
+        sim_invalidate(s->sim, sim_step_of_time(s->sim, from) - 1);
 }
+#else
+static void changed(scene_ctx *c) { (void)c; }
+#endif
 
 const scene_def scene_physics = {
     .name = "physics", .state_size = sizeof(physics_state), .init = init, .draw = draw, .release = release,

@@ -2,7 +2,8 @@
  * bundled project: every save style reaches the screen within a frame or two, only
  * the programs using a file are rebuilt, a broken shader keeps the last good one
  * drawing with a file:line message, and parameter edits apply at once, undo, and
- * write back to the .ini without losing a concurrent edit of the user's. */
+ * write back to the .ini without losing a concurrent edit of the user's; an edit to the physics
+ * scene simulates again only from where the simulation's inputs changed. */
 #define _DEFAULT_SOURCE
 #include <setjmp.h>
 #include <stdarg.h>
@@ -16,6 +17,12 @@
 #include "fsio.h"
 #include "live.h"
 #include "offscreen.h"
+#include "sim.h"
+/* the physics scene's own state (physics_state), to look at its simulation: its source under
+ * another name, so the library's scene is the one that runs */
+#define scene_physics scene_physics_layout
+#include "../scenes/physics.c"
+#undef scene_physics
 
 #define W 64
 #define H 36
@@ -447,13 +454,55 @@ static void track_key_edit(void **state)
     live_flush(lv);
 }
 
+/* physics: an edit to how the scene is drawn keeps every simulated step, an edit to a late key
+ * of the emission rate simulates again from the key before it, one to gravity from the start */
+static void physics_edits_simulate_what_changed(void **state)
+{
+    (void)state;
+    double now = 90000.0;
+    demo *dm = live_demo(lv);
+    int sc = -1;
+    for (int i = 0; i < demo_scene_count(dm); i++)
+        if (!strcmp(demo_scene(dm, i)->def->name, "physics"))
+            sc = i;
+    assert_true(sc >= 0);
+    scene_ctx *c = demo_scene(dm, sc);
+    physics_state *ps = c->state;
+    render(c->start + 32.0f);
+    int full = sim_recorded(ps->sim), at = sim_current_step(ps->sim);
+    assert_true(full >= (int)(c->length * 60.0f) - 30 && at > 0);
+
+    float fog[3] = { 0.3f, 0.1f, 0.1f };
+    live_set_param(lv, sc, ps->h[P_FOG_COLOR], fog, 32.0f, now += 16);
+    assert_int_equal(sim_recorded(ps->sim), full);
+    assert_int_equal(sim_current_step(ps->sim), at);
+
+    const param *rate = &c->params.items[ps->h[P_EMIT_RATE]];
+    assert_true(rate->nkeys >= 3);
+    int last = rate->nkeys - 1;
+    float key = rate->keys[last].time, before = rate->keys[last - 1].time, v[3] = { 0.5f, 0, 0 };
+    live_set_param(lv, sc, ps->h[P_EMIT_RATE], v, key, now += 16);
+    int kept = sim_recorded(ps->sim);
+    printf("  emission key at %g s: %d of %d steps kept (the key before: %g s)\n", key, kept, full, before);
+    assert_true(kept < full && kept <= (int)(before * 60.0f) && kept >= (int)(before * 60.0f) - 31);
+
+    float g[3] = { 5.0f, 0, 0 };
+    live_set_param(lv, sc, ps->h[P_GRAVITY], g, 32.0f, now += 16);
+    assert_int_equal(sim_recorded(ps->sim), -1);
+    render(c->start + 32.0f); /* simulated again, to the same step */
+    assert_int_equal(sim_current_step(ps->sim), at);
+    for (int i = 0; i < 3; i++)
+        assert_true(live_undo(lv, now += 16));
+    live_flush(lv);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(save_styles_reach_the_screen), cmocka_unit_test(broken_shader_keeps_last_good),
         cmocka_unit_test(only_users_are_rebuilt),       cmocka_unit_test(slider_round_trip),
         cmocka_unit_test(concurrent_edit_is_kept),      cmocka_unit_test(malformed_edit_applies_the_rest),
-        cmocka_unit_test(track_key_edit),
+        cmocka_unit_test(track_key_edit),               cmocka_unit_test(physics_edits_simulate_what_changed),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

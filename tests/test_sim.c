@@ -127,10 +127,12 @@ static void test_invalidate(void **state)
     toy_user u = { 0 };
     sim *s = toy_sim(&u, 500, 32);
     sim_seek(s, 400);
+    assert_int_equal(sim_recorded(s), 384); /* checkpoints every 32 steps */
     /* the input changes from step 250 on */
     u.salt = 0xdeadbeefu;
     u.salt_from = 250;
     sim_invalidate(s, 250);
+    assert_int_equal(sim_recorded(s), 224); /* what precedes 250 stays */
     toy want = play_to(400, u.salt, 250);
     assert_memory_equal(sim_seek(s, 400), &want, sizeof want);
     toy early = play_to(240, u.salt, 250);
@@ -139,6 +141,7 @@ static void test_invalidate(void **state)
     int inits = u.inits_run;
     u.salt_from = 0;
     sim_invalidate(s, -1);
+    assert_int_equal(sim_recorded(s), -1);
     toy all = play_to(77, u.salt, 0);
     assert_memory_equal(sim_seek(s, 77), &all, sizeof all);
     assert_int_equal(u.inits_run, inits + 1);
