@@ -94,8 +94,13 @@ static int put_u8(ex_buf *b, int v)
     return put(b, &c, 1);
 }
 
-/* floats as their bytes: the release evaluates exactly the values the editor parsed */
-static int put_f(ex_buf *b, float f) { return put(b, &f, 4); }
+/* floats as short decimals where they are one (param_float_pack), else as their bytes: the
+ * release evaluates exactly the values the editor parsed */
+static int put_f(ex_buf *b, float f)
+{
+    uint8_t code[5];
+    return put(b, code, param_float_pack(f, code));
+}
 
 /* The release's name for a uniform, attribute or parameter: the minifier's short name for
  * what the shaders declare, "#k" for a parameter no shader has (never a GLSL name, so it
@@ -994,7 +999,7 @@ static int size_report(exporter *x, size_t shaders_before)
         report_line(f, "shaders", s.raw[EXPORT_SHADERS], s.packed[EXPORT_SHADERS], s.total, note);
         report_line(f, "song", s.raw[EXPORT_SONG], s.packed[EXPORT_SONG], s.total, "song_to_binary");
         report_line(f, "params and tracks", s.raw[EXPORT_TRACKS], s.packed[EXPORT_TRACKS], s.total,
-                    "short names (frozen_names.h), floats as their bits");
+                    "short names (frozen_names.h), floats as short decimals");
         report_line(f, "other", s.raw[EXPORT_OTHER], s.packed[EXPORT_OTHER], s.total,
                     "PE headers, imports, engine tables, padding");
         report_line(f, "unpacking stub", 0, s.stub, s.total, "its headers, imports, unpacker, 512-byte section padding");

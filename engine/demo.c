@@ -24,14 +24,6 @@ struct demo {
 };
 
 #ifdef HL_PLAYER
-static float read_float(const uint8_t **q)
-{
-    float f;
-    memcpy(&f, *q, 4);
-    *q += 4;
-    return f;
-}
-
 /* a frozen parameter set (engine/frozen.h) into the set evaluation reads as usual */
 static int unfreeze_params(param_set *ps, const uint8_t *q)
 {
@@ -47,14 +39,14 @@ static int unfreeze_params(param_set *ps, const uint8_t *q)
         p->type = (param_type)*q++;
         int n = param_components(p->type);
         for (int c = 0; c < n; c++)
-            p->value[c] = read_float(&q);
+            p->value[c] = param_float_unpack(&q);
         p->nkeys = *q++;
         if (p->nkeys && !(p->keys = calloc((size_t)p->nkeys, sizeof *p->keys)))
             return -1;
         for (int k = 0; k < p->nkeys; k++) {
-            p->keys[k].time = read_float(&q);
+            p->keys[k].time = param_float_unpack(&q);
             for (int c = 0; c < n; c++)
-                p->keys[k].value[c] = read_float(&q);
+                p->keys[k].value[c] = param_float_unpack(&q);
             p->keys[k].mode = (interp)*q++;
         }
     }

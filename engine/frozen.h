@@ -6,11 +6,12 @@
 
 #include <stdint.h>
 
-/* A scene's parameters as bytes (floats are the editor's own bit patterns, so every
+/* A scene's parameters as bytes (floats read back as the editor's own bit patterns, so every
  * value is exact; names are the release's short ones, as HL_NAME gives them, engine/names.h):
  *   u8 count, then per parameter: name, NUL; u8 type (param_type); float value[n];
  *   u8 nkeys, then per key: float time; float value[n]; u8 mode (interp)
- * where n = param_components(type), floats little-endian, unaligned. */
+ * where n = param_components(type) and each float is param_float_pack's code: a short
+ * decimal in 1 to 4 bytes, any other float in 5 (engine/params.h). */
 typedef struct frozen_scene {
     const char *name;            /* the scene_def of that name */
     float length;                /* seconds */

@@ -10,6 +10,61 @@ int param_components(param_type t)
     return t == PARAM_VEC3 || t == PARAM_COLOR ? 3 : 1;
 }
 
+/* 10^k as a float, exact for k <= 10 */
+static float pow10_(int k)
+{
+    float p = 1.0f;
+    while (k-- > 0)
+        p *= 10.0f;
+    return p;
+}
+
+size_t param_float_pack(float v, uint8_t out[5])
+{
+    uint32_t u = 7;
+    for (int k = 0; k < 7; k++) {
+        double x = (double)v * (double)pow10_(k);
+        if (!(x > -16777216.0 && x < 16777216.0)) /* NaN too */
+            break;
+        int32_t m = (int32_t)(x < 0.0 ? x - 0.5 : x + 0.5);
+        float back = (float)m / pow10_(k);
+        if (!memcmp(&back, &v, sizeof v)) { /* bit for bit: -0 stays raw */
+            u = (m < 0 ? ~((uint32_t)m << 1) : (uint32_t)m << 1) << 3 | (uint32_t)k;
+            break;
+        }
+    }
+    size_t n = 0;
+    for (uint32_t w = u;; w >>= 7) {
+        out[n++] = (uint8_t)((w & 127) | (w > 127 ? 128 : 0));
+        if (w <= 127)
+            break;
+    }
+    if (u == 7) {
+        memcpy(out + n, &v, sizeof v);
+        n += sizeof v;
+    }
+    return n;
+}
+
+float param_float_unpack(const uint8_t **q)
+{
+    uint32_t u = 0;
+    for (int sh = 0;; sh += 7) {
+        uint8_t b = *(*q)++;
+        u |= (uint32_t)(b & 127) << sh;
+        if (!(b & 128))
+            break;
+    }
+    float v;
+    if ((u & 7) == 7) {
+        memcpy(&v, *q, sizeof v);
+        *q += sizeof v;
+        return v;
+    }
+    int32_t m = (int32_t)(u >> 4) ^ -(int32_t)(u >> 3 & 1);
+    return (float)m / pow10_((int)(u & 7));
+}
+
 const char *param_type_name(param_type t)
 {
     static const char *names[PARAM_TYPE_COUNT] = { "none", "float", "int", "bool", "vec3", "color" };

@@ -5,6 +5,7 @@
 #define HL_PARAMS_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include "diag.h"
 
 #define PARAM_NAME_MAX 32 /* including the terminating NUL */
@@ -54,6 +55,13 @@ typedef struct param_set {
 } param_set;
 
 int param_components(param_type t); /* 3 for vec3 and color, 1 otherwise */
+
+/* Floats as the frozen data stores them (engine/frozen.h): one a short decimal gives (m / 10^k,
+ * |m| < 2^24, k < 7, which one float division gives back exactly) as a varint of
+ * zigzag(m) << 3 | k, in 1 to 4 bytes; any other as 7 and its 4 bytes. The value read back
+ * has the very bits packed. pack writes at most 5 bytes and returns how many. */
+size_t param_float_pack(float v, uint8_t out[5]);
+float param_float_unpack(const uint8_t **q);
 const char *param_type_name(param_type t);
 const char *interp_name(interp m);
 
