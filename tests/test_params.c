@@ -1,6 +1,7 @@
 /* test_params: the parameter/track model (engine/params.c) against the interpolation
  * formulas, and the parameter file parser (engine/params_ini.c): every type and option,
- * every error at its file and line (tests/data/errors.ini marks them), and bad input. */
+ * every error at its file and line (tests/data/errors.ini marks them), and bad input; and
+ * the frozen data's float codes. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -626,6 +627,57 @@ static void test_names(void **state)
     assert_false(params_is_identifier(""));
 }
 
+/* ---- floats in the frozen data ---- */
+
+static size_t float_round_trip(float v)
+{
+    uint8_t code[8] = { 0 };
+    size_t n = param_float_pack(v, code);
+    assert_true(n >= 1 && n <= 5);
+    const uint8_t *q = code;
+    float back = param_float_unpack(&q);
+    assert_int_equal(q - code, n); /* reads what was written, no more */
+    assert_memory_equal(&back, &v, sizeof v);
+    return n;
+}
+
+static void test_float_codes(void **state)
+{
+    (void)state;
+    /* what people write in .ini files: as short as their digits */
+    assert_int_equal(float_round_trip(0.0f), 1);
+    assert_int_equal(float_round_trip(1.0f), 1);
+    assert_int_equal(float_round_trip(-1.0f), 1);
+    assert_int_equal(float_round_trip(0.35f), 2);
+    assert_int_equal(float_round_trip(9.81f), 2);
+    assert_int_equal(float_round_trip(46.5f), 2);
+    assert_int_equal(float_round_trip(-0.004f), 1);
+    assert_int_equal(float_round_trip(12345.6f), 3);
+    assert_int_equal(float_round_trip(1e-6f), 1);
+    assert_int_equal(float_round_trip(16777215.0f), 4);
+    /* the rest, exactly, as their bytes */
+    assert_int_equal(float_round_trip(-0.0f), 5);
+    assert_int_equal(float_round_trip(1.0f / 3.0f), 5);
+    assert_int_equal(float_round_trip(3e20f), 5);
+    assert_int_equal(float_round_trip(1e-30f), 5);
+    float inf = 1e30f * 1e30f, nan = inf - inf;
+    assert_int_equal(float_round_trip(inf), 5);
+    assert_int_equal(float_round_trip(nan), 5);
+    /* every decimal of up to 5 digits and 4 places as strtof reads it, and random bit patterns */
+    char buf[32];
+    uint32_t r = 99;
+    for (int i = 0; i < 20000; i++) {
+        r = r * 1664525u + 1013904223u;
+        snprintf(buf, sizeof buf, "%s%u.%0*u", r & 1 ? "-" : "", (r >> 8) % 100, (int)(r >> 4 & 3) + 1,
+                 (r >> 12) % 1000);
+        float v = strtof(buf, NULL);
+        assert_true(float_round_trip(v) <= 4);
+        float bits;
+        memcpy(&bits, &r, sizeof bits);
+        float_round_trip(bits);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -646,6 +698,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_garbage, setup, teardown),
         cmocka_unit_test_setup_teardown(test_mutations, setup, teardown),
         cmocka_unit_test(test_names),
+        cmocka_unit_test(test_float_codes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
