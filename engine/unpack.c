@@ -21,6 +21,7 @@ void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits, const u
     m->bits = bits;
     m->hist[0] = m->hist[1] = 0;
     m->c = 1;
+    m->wf[0] = m->wf[1] = 1 << 15; /* the mean, to begin with */
     for (int k = 0; k < UNPACK_MODELS; k++)
         m->mask[k] = mask[k];
     for (int i = 0; i < 256; i++)
@@ -39,37 +40,49 @@ void unpack_model_init(unpack_model *m, uint16_t *tables, unsigned bits, const u
 /* a slot's probability of a 1, 12 bits */
 static int prob(uint16_t s) { return (s >> 4) ^ 0x800; }
 
+static int32_t clamp(int32_t x, int32_t lim) { return x < -lim ? -lim : x > lim ? lim : x; }
+
+/* a mixer's output: its weights (16.16) times the stretched inputs */
+static int32_t mix(const int32_t *w, const int32_t *x, int n)
+{
+    int32_t d = 0;
+    for (int k = 0; k < n; k++)
+        d += w[k] * x[k] >> 8;
+    return clamp(d >> 8, 2047);
+}
+
+/* its learning: each weight moves by its input times the error, and stays within lim, so
+ * the products in mix stay in 32 bits */
+static void learn(int32_t *w, const int32_t *x, int n, int err, int shift, int32_t lim)
+{
+    for (int k = 0; k < n; k++)
+        w[k] = clamp(w[k] + (x[k] * err >> shift), lim);
+}
+
 int unpack_predict(unpack_model *m)
 {
-    int32_t dot = 0, dot2 = 0;
-    const int32_t *w2 = m->w2[m->hist[0] & 0xff];
     for (int k = 0; k < UNPACK_MODELS; k++) {
         uint32_t h = (m->ctx[k] + (uint32_t)m->c * 0x2f0b4a27u) * 0x9e3779b1u;
         m->slot[k] = (uint32_t)k << m->bits | h >> (32 - m->bits);
         m->st[k] = m->stretch[prob(m->t[m->slot[k]])];
-        dot += m->w[m->c][k] * m->st[k] >> 8;
-        dot2 += w2[k] * m->st[k] >> 8;
     }
-    /* two mixers, by the byte so far and by the byte before: each learns on its own
-     * prediction, and the coder gets their mean in the logistic domain */
-    m->p1 = squash(dot >> 8);
-    m->p2 = squash(dot2 >> 8);
-    int p = squash((dot + dot2) >> 9);
+    /* two mixers, by the byte so far and by the byte before, each learning on its own
+     * prediction, and a last one of two weights that joins theirs */
+    m->s[0] = mix(m->w[m->c], m->st, UNPACK_MODELS);
+    m->s[1] = mix(m->w2[m->hist[0] & 0xff], m->st, UNPACK_MODELS);
+    int p = squash(mix(m->wf, m->s, 2));
     return m->p = p < 1 ? 1 : p > 4095 ? 4095 : p;
 }
-
-static int32_t clamp_w(int32_t w) { return w < -(1 << 20) ? -(1 << 20) : w > 1 << 20 ? 1 << 20 : w; }
 
 /* bit -1: no bit, just the contexts of the first byte */
 void unpack_update(unpack_model *m, int bit)
 {
     if (bit >= 0) {
-        int err = (bit << 12) - m->p1, err2 = (bit << 12) - m->p2;
-        int32_t *w1 = m->w[m->c], *w2 = m->w2[m->hist[0] & 0xff];
+        int y = bit << 12;
+        learn(m->w[m->c], m->st, UNPACK_MODELS, y - squash(m->s[0]), UNPACK_MIX_SHIFT, 1 << 20);
+        learn(m->w2[m->hist[0] & 0xff], m->st, UNPACK_MODELS, y - squash(m->s[1]), UNPACK_MIX_SHIFT, 1 << 20);
+        learn(m->wf, m->s, 2, y - m->p, 13, 1 << 18);
         for (int k = 0; k < UNPACK_MODELS; k++) {
-            /* bounded, so the products above stay in 32 bits */
-            w1[k] = clamp_w(w1[k] + (m->st[k] * err >> UNPACK_MIX_SHIFT));
-            w2[k] = clamp_w(w2[k] + (m->st[k] * err2 >> UNPACK_MIX_SHIFT));
             uint16_t *s = &m->t[m->slot[k]];
             int n = *s & 15, p = prob(*s);
             p += ((bit ? 4095 : 0) - p) * 2 / (2 * n + 3);

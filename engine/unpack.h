@@ -2,9 +2,10 @@
  * real one compressed by editor/pack.c with the model below, after an x86 call filter.
  *
  * The model mixes contexts, bit by bit, as the demoscene's packers do: ten context
- * models each predict the next bit from a table of adaptive probabilities, and two mixers (weights chosen by the byte's bits so far and by the byte
- * before, learned as they go) join their predictions in the logistic domain; a binary
- * arithmetic coder then spends -log2 p bits on each bit. A model's context is the byte's
+ * models each predict the next bit from a table of adaptive probabilities; two mixers
+ * (weights chosen by the byte's bits so far and by the byte before, learned as they go)
+ * join their predictions in the logistic domain, and a last mixer of two weights joins
+ * theirs; a binary arithmetic coder then spends -log2 p bits on each bit. A model's context is the byte's
  * bits so far and some of the 8 bytes before it, chosen by a mask (bit j: the byte j + 1
  * back), so one model can see the last bytes in order and another the operands of x86 code
  * or the strides of tables. The packer picks the masks (UNPACK_MASKS, or a search for the
@@ -47,7 +48,8 @@ typedef struct unpack_model {
     int32_t w[256][UNPACK_MODELS]; /* mixer weights (16.16) by the byte's bits so far */
     int32_t w2[256][UNPACK_MODELS]; /* and by the byte before */
     int32_t c;                     /* the byte's bits so far, after a leading 1 */
-    int32_t p, p1, p2;             /* the last prediction, P(1) in 12 bits, and each mixer's */
+    int32_t p;                     /* the last prediction, P(1) in 12 bits */
+    int32_t s[2], wf[2];           /* the two mixers' outputs, stretched; the last one's weights */
     int16_t stretch[4096];
 } unpack_model;
 
