@@ -264,9 +264,17 @@ static void draw_text(scene_ctx *c, intro_state *s, float t)
         /* each word unfolds upward from its baseline, overshooting a little */
         float up = e * (1.0f + 0.25f * m_sin(e * M_PI_F));
         mat4 m = m4_mul(m4_rotate(v3(0, 1, 0), ang), m4_translate(v3(0, y0, 0)));
-        m = m4_mul(m, m4_scale(v3(ws, ws * up, ws)));
+        /* a word on the far side of the ring is seen from behind: mirrored along the ring, its
+         * back reads the right way round (it turns while seen edge-on, where that shows least) */
+        vec3 mid = m4_point(m, v3(0, 0, R));
+        float facing = mid.x * (c->eye.x - mid.x) + mid.z * (c->eye.z - mid.z);
+        float mirror = facing < 0.0f ? -1.0f : 1.0f;
+        m = m4_mul(m, m4_scale(v3(ws * mirror, ws * up, ws)));
         gl.Uniform1f(s->obj_arc, R / ws);
+        if (mirror < 0.0f)
+            gl.FrontFace(GL_CW); /* the mirror turns the triangles' winding */
         draw_one(s, &s->words[w], m, col, glow);
+        gl.FrontFace(GL_CCW);
     }
     gl.Uniform1f(s->obj_arc, 0.0f);
 }
