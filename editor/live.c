@@ -117,6 +117,10 @@ static void free_scenes(live *lv)
     lv->nscenes = 0;
 }
 
+/* what a frame may simulate in the editor (about 20-35 ms here): longer re-simulations after
+ * an edit go on over the next frames, the window answering meanwhile */
+#define LIVE_SIM_STEPS 60
+
 static int attach_demo(live *lv, demo *dm)
 {
     int n = demo_scene_count(dm);
@@ -127,8 +131,10 @@ static int attach_demo(live *lv, demo *dm)
     lv->dm = dm;
     lv->scenes = s;
     lv->nscenes = n;
-    for (int i = 0; i < n; i++)
+    for (int i = 0; i < n; i++) {
         stamp_scene(lv, i);
+        demo_scene(dm, i)->live_steps = LIVE_SIM_STEPS;
+    }
     undo_clear(&lv->undo); /* entries name scene and parameter indices of the old demo */
     return 0;
 }

@@ -43,6 +43,9 @@ struct scene_ctx {
     hl_read_fn read;
     void *read_user;
     GLuint empty_vao;          /* for attribute-less draws */
+    int live_steps;            /* the editor's: simulation steps a frame may take before it shows
+                                  the last picture while the rest goes on over the next frames
+                                  (0, elsewhere: every frame exact) */
 };
 
 /* registry of the scenes compiled into this build (scenes/registry.c) */

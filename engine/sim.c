@@ -114,6 +114,17 @@ int sim_current_step(const sim *s)
     return s->cur;
 }
 
+int sim_cost(const sim *s, int step)
+{
+    int k = s->d.checkpoint_every;
+    step = step < 0 ? 0 : step > s->d.max_steps ? s->d.max_steps : step;
+    int c = s->ncheck ? step / k : 0;
+    if (s->ncheck && c > s->ncheck - 1)
+        c = s->ncheck - 1;
+    int from = s->cur < 0 || s->cur > step || s->cur < c * k ? c * k : s->cur;
+    return step - from;
+}
+
 int sim_recorded(const sim *s) { return s->ncheck ? (s->ncheck - 1) * s->d.checkpoint_every : -1; }
 
 void sim_invalidate(sim *s, int step)

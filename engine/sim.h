@@ -43,6 +43,9 @@ int sim_step_of_time(const sim *s, float t);
 /* The step the working state is at; -1 before the first seek or after an invalidation. */
 int sim_current_step(const sim *s);
 
+/* The steps sim_seek(s, step) would simulate now (0 when it holds that state). */
+int sim_cost(const sim *s, int step);
+
 /* The last step a checkpoint holds (seeks up to K steps past it simulate at most K steps),
  * or -1 when none is recorded. */
 int sim_recorded(const sim *s);

@@ -59,6 +59,7 @@ typedef struct physics_state {
     GLint loc_ball, loc_ball_col;   /* of the balls program in use this frame */
 #ifndef HL_PLAYER
     param seen[P_SIM_COUNT];        /* the simulation's inputs as simulated (keys: our copies) */
+    world_state *shown;             /* live editing: the state last drawn */
 #endif
 } physics_state;
 
@@ -464,7 +465,23 @@ static void draw_floor(scene_ctx *c, const program *prog)
 static void draw(scene_ctx *c, float t)
 {
     physics_state *s = c->state;
-    const world_state *ws = sim_seek_time(s->sim, t);
+    int step = sim_step_of_time(s->sim, t);
+#ifndef HL_PLAYER
+    /* live editing: a re-simulation longer than a frame may take goes on over the next frames,
+     * the last picture's balls staying until it arrives */
+    const world_state *ws;
+    int cost = sim_cost(s->sim, step);
+    if (c->live_steps > 0 && s->shown && cost > c->live_steps) {
+        sim_seek(s->sim, step - cost + c->live_steps);
+        ws = s->shown;
+    } else {
+        ws = sim_seek(s->sim, step);
+        if (c->live_steps > 0 && (s->shown || (s->shown = malloc(sizeof *s->shown))))
+            memcpy(s->shown, ws, sizeof *ws);
+    }
+#else
+    const world_state *ws = sim_seek(s->sim, step);
+#endif
     if (!ws)
         return;
 
@@ -519,6 +536,8 @@ static void release(scene_ctx *c)
     s->sim = NULL;
 #ifndef HL_PLAYER
     forget(s);
+    free(s->shown);
+    s->shown = NULL;
 #endif
     mesh_release(&s->ball);
     mesh_release(&s->ball_mid);

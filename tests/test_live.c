@@ -454,8 +454,21 @@ static void track_key_edit(void **state)
     live_flush(lv);
 }
 
+/* frames drawn until the physics scene's simulation reaches `at` (at most 100) */
+static int frames_to_reach(const physics_state *ps, float t, int at)
+{
+    int n = 0;
+    while (sim_current_step(ps->sim) != at && n < 100) {
+        render(t);
+        n++;
+    }
+    return n;
+}
+
 /* physics: an edit to how the scene is drawn keeps every simulated step, an edit to a late key
- * of the emission rate simulates again from the key before it, one to gravity from the start */
+ * of the emission rate simulates again from the key before it, one to gravity from the start;
+ * a re-simulation longer than a frame may take goes on over several frames, the last picture
+ * staying meanwhile */
 static void physics_edits_simulate_what_changed(void **state)
 {
     (void)state;
@@ -468,7 +481,9 @@ static void physics_edits_simulate_what_changed(void **state)
     assert_true(sc >= 0);
     scene_ctx *c = demo_scene(dm, sc);
     physics_state *ps = c->state;
-    render(c->start + 32.0f);
+    float t = c->start + 32.0f;
+    render(t);
+    render(t);
     int full = sim_recorded(ps->sim), at = sim_current_step(ps->sim);
     assert_true(full >= (int)(c->length * 60.0f) - 30 && at > 0);
 
@@ -485,12 +500,21 @@ static void physics_edits_simulate_what_changed(void **state)
     int kept = sim_recorded(ps->sim);
     printf("  emission key at %g s: %d of %d steps kept (the key before: %g s)\n", key, kept, full, before);
     assert_true(kept < full && kept <= (int)(before * 60.0f) && kept >= (int)(before * 60.0f) - 31);
+    int n = frames_to_reach(ps, t, at);
+    assert_int_equal(n, (at - kept + c->live_steps - 1) / c->live_steps);
+    uint8_t was[sizeof px];
+    memcpy(was, px, sizeof px);
 
-    float g[3] = { 5.0f, 0, 0 };
+    float g[3] = { 3.0f, 0, 0 };
     live_set_param(lv, sc, ps->h[P_GRAVITY], g, 32.0f, now += 16);
     assert_int_equal(sim_recorded(ps->sim), -1);
-    render(c->start + 32.0f); /* simulated again, to the same step */
-    assert_int_equal(sim_current_step(ps->sim), at);
+    render(t); /* a frame's worth simulated, the last picture shown */
+    assert_int_equal(sim_current_step(ps->sim), c->live_steps);
+    assert_memory_equal(px, was, sizeof px);
+    n = frames_to_reach(ps, t, at);
+    printf("  gravity: %d more frames to simulate %d steps again\n", n, at);
+    assert_int_equal(n, (at - c->live_steps + c->live_steps - 1) / c->live_steps);
+    assert_memory_not_equal(px, was, sizeof px); /* the balls fall otherwise */
     for (int i = 0; i < 3; i++)
         assert_true(live_undo(lv, now += 16));
     live_flush(lv);

@@ -128,11 +128,15 @@ static void test_invalidate(void **state)
     sim *s = toy_sim(&u, 500, 32);
     sim_seek(s, 400);
     assert_int_equal(sim_recorded(s), 384); /* checkpoints every 32 steps */
+    assert_int_equal(sim_cost(s, 400), 0);
+    assert_int_equal(sim_cost(s, 410), 10);  /* on from the working state */
+    assert_int_equal(sim_cost(s, 100), 4);   /* from the checkpoint at 96 */
     /* the input changes from step 250 on */
     u.salt = 0xdeadbeefu;
     u.salt_from = 250;
     sim_invalidate(s, 250);
     assert_int_equal(sim_recorded(s), 224); /* what precedes 250 stays */
+    assert_int_equal(sim_cost(s, 400), 400 - 224);
     toy want = play_to(400, u.salt, 250);
     assert_memory_equal(sim_seek(s, 400), &want, sizeof want);
     toy early = play_to(240, u.salt, 250);
@@ -142,6 +146,7 @@ static void test_invalidate(void **state)
     u.salt_from = 0;
     sim_invalidate(s, -1);
     assert_int_equal(sim_recorded(s), -1);
+    assert_int_equal(sim_cost(s, 77), 77);
     toy all = play_to(77, u.salt, 0);
     assert_memory_equal(sim_seek(s, 77), &all, sizeof all);
     assert_int_equal(u.inits_run, inits + 1);
