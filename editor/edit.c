@@ -353,6 +353,7 @@ static int start(editor *e, const edit_opts *o)
     panels_init(&e->pn, e->lv, &e->tl);
     e->pn.root = o->project;
     open_song(e, o->project, demo_project(dm));
+    e->pn.song = &e->st;
     e->ctl = controls_open_live(e->lv, &e->tl, o->project, o->controls);
     e->pn.ctl = e->ctl;
     const GLubyte *r = gl.GetString(GL_RENDERER);

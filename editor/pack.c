@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "pack.h"
 #include "unpack.h"
 #include "fsio.h"
@@ -219,10 +220,17 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
 #undef FAIL
 }
 
+/* redrawn in place on a terminal; a line per round when stderr is a file or a pipe */
 static void print_progress(void *user, int done, int total, long best)
 {
-    fprintf(stderr, "\r%s: searching the model's contexts %3d%%, %ld bytes", (const char *)user,
-            100 * done / total, best);
+    if (!isatty(2)) {
+        if (done % UNPACK_MODELS == 0)
+            fprintf(stderr, "%s: searching the model's contexts, %d of %d, %ld bytes\n", (const char *)user, done,
+                    total, best);
+        return;
+    }
+    fprintf(stderr, "\r%s: searching the model's contexts %3d%%, %ld bytes", (const char *)user, 100 * done / total,
+            best);
     if (done == total)
         fputc('\n', stderr);
 }

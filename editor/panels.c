@@ -6,6 +6,7 @@
 #include <string.h>
 #include "controls.h"
 #include "panels.h"
+#include "soundtrack.h"
 
 #define COL_ACCENT UI_RGBA(242, 166, 77, 255)
 #define COL_TEXT UI_RGBA(220, 220, 228, 255)
@@ -338,7 +339,7 @@ void panels_timeline(panels *p, ui_rect r, int flags)
     float sc_y0 = s.y + ruler_h, sc_y1 = y1 - keys_h;
     ui_clip_push(s.x, s.y, x1, y1);
     ui_draw_rect(s.x, s.y, x1, y1, UI_RGBA(16, 16, 20, 255), 1);
-    /* scenes as named blocks */
+    /* scenes as named blocks, the song's waveform over them */
     for (int i = 0; i < pj->count; i++) {
         const project_scene *ps = &pj->scenes[i];
         float a = TX(ps->start), b = TX(ps->start + ps->length);
@@ -347,6 +348,22 @@ void panels_timeline(panels *p, ui_rect r, int flags)
         if (cur)
             col = i % 2 ? UI_RGBA(72, 66, 110, 255) : UI_RGBA(58, 82, 108, 255);
         ui_draw_rect(a, sc_y0, b - 1, sc_y1, col, 1);
+    }
+    if (p->song) {
+        /* a column per two pixels: how loud the song is under it (RMS, -40 to 0 dB), centred in
+         * the scene strip */
+        float mid = (sc_y0 + sc_y1 + lh) * 0.5f, half = (sc_y1 - sc_y0 - lh) * 0.5f - 2;
+        for (float x = s.x; x < x1 && half > 0; x += 2) {
+            double t = p->view0 + (x - s.x) / px_per_s;
+            float db = soundtrack_level(p->song, t, t + 2 / px_per_s) * 60.0f - 60.0f;
+            float h = (db + 40.0f) / 40.0f * half;
+            if (h >= 0.5f)
+                ui_draw_line(x + 1, mid - h, x + 1, mid + h, UI_RGBA(190, 200, 230, 70), 2);
+        }
+    }
+    for (int i = 0; i < pj->count; i++) {
+        const project_scene *ps = &pj->scenes[i];
+        float a = TX(ps->start), b = TX(ps->start + ps->length);
         ui_clip_push(a, sc_y0, b - 1 > a ? b - 1 : a, sc_y1);
         ui_draw_text((a > s.x ? a : s.x) + 5, sc_y0 + 3, COL_TEXT, ps->name); /* in view when zoomed */
         ui_clip_pop();

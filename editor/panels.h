@@ -30,6 +30,7 @@ typedef struct panels {
     int overlay;              /* panels over a full-window demo */
     char note[512];           /* the editor's last log line (screenshots, undo) */
     struct controls *ctl;     /* knobs: the learn button and mapping label beside each slider; may be NULL */
+    const struct soundtrack *song; /* its waveform along the timeline; may be NULL */
 } panels;
 
 typedef struct panels_layout {

@@ -1,6 +1,7 @@
 /* soundtrack: the song, parsed from the project and rendered to memory. */
 #include <pthread.h>
 #include <stdatomic.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +36,27 @@ static float *render(const song *s, int *frames, const atomic_int *cancel)
     free(sy);
     *frames = n;
     return buf;
+}
+
+/* the level table of frames samples (malloc'd, *n entries), or NULL when out of memory:
+ * each entry's RMS over both channels in dB, -60 to 0 as 0 to 255 */
+static uint8_t *levels_of(const float *samples, int frames, int *n)
+{
+    *n = (frames + SOUNDTRACK_LEVEL_FRAMES - 1) / SOUNDTRACK_LEVEL_FRAMES;
+    uint8_t *p = malloc((size_t)*n + 1);
+    for (int i = 0; p && i < *n; i++) {
+        double sum = 0;
+        int f0 = i * SOUNDTRACK_LEVEL_FRAMES, f1 = f0 + SOUNDTRACK_LEVEL_FRAMES < frames ? f0 + SOUNDTRACK_LEVEL_FRAMES : frames;
+        for (int f = f0; f < f1; f++)
+            for (int c = 0; c < 2; c++)
+                sum += (double)samples[2 * (size_t)f + c] * samples[2 * (size_t)f + c];
+        double db = sum > 0 ? 10.0 * log10(sum / (2.0 * (f1 - f0))) : -100.0;
+        double v = (db + 60.0) * (255.0 / 60.0);
+        p[i] = (uint8_t)(v <= 0 ? 0 : v >= 255 ? 255 : (int)(v + 0.5));
+    }
+    if (!p)
+        *n = 0;
+    return p;
 }
 
 /* reads and parses path into a new song (malloc'd), or NULL with the errors in *errors */
@@ -75,6 +97,7 @@ static int parse_and_render(soundtrack *out, const char *path)
     free(s);
     out->samples = samples;
     out->frames = frames;
+    out->levels = levels_of(samples, frames, &out->nlevels);
     out->render_ms = clock_ms() - t0;
     return 0;
 }
@@ -84,6 +107,8 @@ struct soundtrack_job {
     song *song;
     float *samples;     /* NULL when out of memory or cancelled */
     int frames;
+    uint8_t *levels;
+    int nlevels;
     double ms;
     atomic_int done, cancel;
     int threaded;       /* else it ran on the caller's thread */
@@ -95,6 +120,8 @@ static void *job_run(void *arg)
     soundtrack_job *j = arg;
     double t0 = clock_ms();
     j->samples = render(j->song, &j->frames, &j->cancel);
+    if (j->samples)
+        j->levels = levels_of(j->samples, j->frames, &j->nlevels);
     j->ms = clock_ms() - t0;
     atomic_store(&j->done, 1);
     return NULL;
@@ -108,6 +135,7 @@ static void job_drop(soundtrack *st)
     if (st->job->threaded)
         pthread_join(st->job->thread, NULL);
     free(st->job->samples);
+    free(st->job->levels);
     free(st->job->song);
     free(st->job);
     st->job = NULL;
@@ -151,9 +179,12 @@ int soundtrack_swap(soundtrack *st)
         return 0;
     }
     free(st->samples);
+    free(st->levels);
     st->song = *j->song;
     st->samples = j->samples;
     st->frames = j->frames;
+    st->levels = j->levels;
+    st->nlevels = j->nlevels;
     st->render_ms = j->ms;
     free(j->song);
     free(j);
@@ -178,10 +209,25 @@ void soundtrack_read(const soundtrack *st, int first, float *out, int n)
 
 double soundtrack_seconds(const soundtrack *st) { return (double)st->frames / SYNTH_RATE; }
 
+float soundtrack_level(const soundtrack *st, double t0, double t1)
+{
+    double at = t0 * SYNTH_RATE / SOUNDTRACK_LEVEL_FRAMES, to = t1 * SYNTH_RATE / SOUNDTRACK_LEVEL_FRAMES;
+    if (!st->levels || !(t1 > t0) || !(to > 0) || !(at < st->nlevels))
+        return 0.0f;
+    int a = at < 0 ? 0 : (int)at, b = to >= st->nlevels ? st->nlevels : (int)to;
+    if (b <= a) /* narrower than an entry: the one it lies in */
+        b = a + 1;
+    int m = 0;
+    for (int i = a; i < b && i < st->nlevels; i++)
+        m = st->levels[i] > m ? st->levels[i] : m;
+    return (float)m / 255.0f;
+}
+
 void soundtrack_free(soundtrack *st)
 {
     job_drop(st);
     free(st->samples);
+    free(st->levels);
     memset(st, 0, sizeof *st);
 }
 

@@ -5,14 +5,19 @@
 #ifndef HL_SOUNDTRACK_H
 #define HL_SOUNDTRACK_H
 
+#include <stdint.h>
 #include "song.h"
 
 typedef struct soundtrack_job soundtrack_job;
+
+#define SOUNDTRACK_LEVEL_FRAMES 512  /* frames summed up by each entry of the level table */
 
 typedef struct soundtrack {
     song song;
     float *samples;     /* interleaved stereo at SYNTH_RATE */
     int frames;
+    uint8_t *levels;    /* the RMS of each SOUNDTRACK_LEVEL_FRAMES in dB, -60 to 0 as 0 to 255 */
+    int nlevels;
     double render_ms;   /* how long the last render took */
     soundtrack_job *job;  /* a render in the background (soundtrack_reload_async) */
 } soundtrack;
@@ -32,6 +37,10 @@ int soundtrack_swap(soundtrack *st);
 /* copies frames [first, first + n) as interleaved stereo, silence outside the song */
 void soundtrack_read(const soundtrack *st, int first, float *out, int n);
 double soundtrack_seconds(const soundtrack *st);
+/* how loud seconds [t0, t1) are: the largest RMS of the level table's entries there, from
+ * -60 dB (0) to 0 dB (1), for the timeline's waveform (a column costs a few lookups,
+ * whatever it spans); 0 outside the song */
+float soundtrack_level(const soundtrack *st, double t0, double t1);
 /* frees it all, waiting for (and dropping) a background render */
 void soundtrack_free(soundtrack *st);
 

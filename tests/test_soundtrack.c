@@ -1,7 +1,8 @@
 /* test_soundtrack: the editor's song in memory (editor/soundtrack.c). A reload in the
  * background gives the samples a plain load gives; a broken save is reported at once and
  * changes nothing; the old samples stay readable while the new ones render; a second save
- * drops the first render; freeing waits for a render in flight. */
+ * drops the first render; freeing waits for a render in flight; the waveform's level table
+ * holds the loudness of every range. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -9,6 +10,7 @@
 #include <cmocka.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -64,9 +66,50 @@ static void test_async_equals_load(void **state)
     assert_int_equal(soundtrack_swap(&a), 1);
     assert_int_equal(a.frames, ref.frames);
     assert_memory_equal(a.samples, ref.samples, sizeof(float) * 2 * (size_t)ref.frames);
+    assert_int_equal(a.nlevels, ref.nlevels); /* the waveform came with it */
+    assert_memory_equal(a.levels, ref.levels, (size_t)ref.nlevels);
     assert_int_equal(soundtrack_swap(&a), 0); /* nothing more to put */
     soundtrack_free(&a);
     soundtrack_free(&ref);
+}
+
+/* the timeline's waveform: each entry of the level table is the RMS of its frames in dB, and
+ * a range's level the loudest entry in it */
+static void test_levels(void **state)
+{
+    (void)state;
+    soundtrack a;
+    save(song_a);
+    assert_int_equal(soundtrack_load(&a, path), 0);
+    assert_int_equal(a.nlevels, (a.frames + SOUNDTRACK_LEVEL_FRAMES - 1) / SOUNDTRACK_LEVEL_FRAMES);
+    int loud = 0, quiet = 255;
+    for (int i = 0; i < a.nlevels; i++) {
+        double sum = 0;
+        int n = 0;
+        for (int f = i * SOUNDTRACK_LEVEL_FRAMES; f < (i + 1) * SOUNDTRACK_LEVEL_FRAMES && f < a.frames; f++, n++)
+            sum += (double)a.samples[2 * f] * a.samples[2 * f] + (double)a.samples[2 * f + 1] * a.samples[2 * f + 1];
+        double db = sum > 0 ? 10 * log10(sum / (2.0 * n)) : -100;
+        assert_true(fabs(a.levels[i] - (db + 60) * 255 / 60) <= 0.5 + 1e-9 || (db <= -60 && a.levels[i] == 0));
+        loud = a.levels[i] > loud ? a.levels[i] : loud;
+        quiet = a.levels[i] < quiet ? a.levels[i] : quiet;
+    }
+    assert_true(loud > quiet); /* notes and the gaps between them */
+    double len = soundtrack_seconds(&a);
+    for (int k = 0; k < 50; k++) {
+        double t0 = len * k / 50.0, t1 = t0 + len / 50.0;
+        int e0 = (int)(t0 * 44100 / SOUNDTRACK_LEVEL_FRAMES), e1 = (int)(t1 * 44100 / SOUNDTRACK_LEVEL_FRAMES), m = 0;
+        for (int i = e0; i < e1 && i < a.nlevels; i++)
+            m = a.levels[i] > m ? a.levels[i] : m;
+        assert_true(soundtrack_level(&a, t0, t1) == (float)m / 255.0f);
+    }
+    assert_true(soundtrack_level(&a, 0, len) == (float)loud / 255.0f);
+    assert_true(soundtrack_level(&a, len + 1, len + 2) == 0.0f); /* after the song */
+    assert_true(soundtrack_level(&a, -2, -1) == 0.0f);          /* before it */
+    assert_true(soundtrack_level(&a, 1, 1) == 0.0f);            /* an empty range */
+    assert_true(soundtrack_level(&a, 0, 1e300) == soundtrack_level(&a, 0, len));
+    soundtrack empty = { 0 };
+    assert_true(soundtrack_level(&empty, 0, 1) == 0.0f);
+    soundtrack_free(&a);
 }
 
 static void test_broken_save_changes_nothing(void **state)
@@ -129,6 +172,7 @@ int main(void)
     diag_set_sink(sink, NULL);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_async_equals_load),
+        cmocka_unit_test(test_levels),
         cmocka_unit_test(test_broken_save_changes_nothing),
         cmocka_unit_test(test_second_save_wins),
         cmocka_unit_test(test_free_with_render_in_flight),
