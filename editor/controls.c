@@ -1074,8 +1074,12 @@ const char *controls_status(const controls *c, char *buf, size_t size)
         snprintf(midi + strlen(midi), sizeof midi - strlen(midi), "%sraw%s", midi[0] ? ", " : "",
                  midi_raw_is_open(c->mraw) ? "" : " (waiting)");
     int nh = hid_hidapi_count(c->hidapi) + (c->hraw != NULL);
-    snprintf(hid, sizeof hid, "%d device%s", nh, nh == 1 ? "" : "s");
-    snprintf(osc, sizeof osc, "%s", c->osc ? c->osc_where : "off");
+    snprintf(hid, sizeof hid, "%d", nh);
+    /* short enough for the panel: the local address goes without saying */
+    const char *where = c->osc_where;
+    if (!strncmp(where, "127.0.0.1:", 10))
+        where += 9;
+    snprintf(osc, sizeof osc, "%s", c->osc ? where : "off");
     if (c->learn.on)
         snprintf(learn, sizeof learn, "LEARN %s.%s: move a control  ", c->learn.scene, c->learn.param);
     snprintf(buf, size, "%s%smidi %s  hid %s  osc %s  %d map%s", c->record ? "REC  " : "", learn,

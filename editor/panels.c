@@ -187,7 +187,7 @@ void panels_params(panels *p, ui_rect r, int flags)
         if (p->ctl) {
             char st[256];
             ui_text_colored(controls_record(p->ctl) ? COL_ERROR : COL_DIM, controls_status(p->ctl, st, sizeof st));
-            ui_tooltip("controllers; R arms recording: knob moves while playing write keys");
+            ui_tooltip("controllers: MIDI inputs, HID devices (how many), the OSC port, mappings;\nR arms recording: knob moves while playing write keys");
         }
         if (ui_tab_bar_begin("scenes")) {
             for (int s = 0; s < n; s++) {
