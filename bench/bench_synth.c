@@ -48,14 +48,14 @@ static void code_size(const char *src, const char *flags, const char *part)
                 text += v;
             else if (!strncmp(name, ".rdata", 6) && strcmp(name, ".rdata$zzz"))
                 rdata += v;
-            if (!strcmp(name, want))
-                in_part = v;
+            if (!strcmp(name, want) || !strcmp(name, ".text$rd")) /* the reader and its helper */
+                in_part += v;
         }
     if (pclose(p) != 0 || !ok)
         printf("  %s: i686-w64-mingw32-gcc not available (apt-get install gcc-mingw-w64-i686)\n", src);
     else
         printf("  code (i686-w64-mingw32-gcc -Os%s%s): %s %ld bytes code + %ld bytes constants = %ld,\n"
-               "    of which %s %ld: the synth itself %ld\n",
+               "    of which the song reader (%s and its helper) %ld: the synth itself %ld\n",
                *flags ? " " : "", flags, src, text, rdata, text + rdata, part, in_part, text + rdata - in_part);
 }
 
