@@ -46,6 +46,8 @@ struct scene_ctx {
     int live_steps;            /* the editor's: simulation steps a frame may take before it shows
                                   the last picture while the rest goes on over the next frames
                                   (0, elsewhere: every frame exact) */
+    float live_behind;         /* out, with live_steps: how much of the way the last frame's
+                                  simulation still had to go (0: the picture is exact) */
 };
 
 /* registry of the scenes compiled into this build (scenes/registry.c) */

@@ -471,9 +471,11 @@ static void draw(scene_ctx *c, float t)
      * the last picture's balls staying until it arrives */
     const world_state *ws;
     int cost = sim_cost(s->sim, step);
+    c->live_behind = 0.0f;
     if (c->live_steps > 0 && s->shown && cost > c->live_steps) {
         sim_seek(s->sim, step - cost + c->live_steps);
         ws = s->shown;
+        c->live_behind = (float)(cost - c->live_steps) / (float)(step > 0 ? step : 1);
     } else {
         ws = sim_seek(s->sim, step);
         if (c->live_steps > 0 && (s->shown || (s->shown = malloc(sizeof *s->shown))))

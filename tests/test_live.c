@@ -511,10 +511,12 @@ static void physics_edits_simulate_what_changed(void **state)
     render(t); /* a frame's worth simulated, the last picture shown */
     assert_int_equal(sim_current_step(ps->sim), c->live_steps);
     assert_memory_equal(px, was, sizeof px);
+    assert_true(c->live_behind > 0.9f && c->live_behind < 1.0f); /* for the status panel */
     n = frames_to_reach(ps, t, at);
     printf("  gravity: %d more frames to simulate %d steps again\n", n, at);
     assert_int_equal(n, (at - c->live_steps + c->live_steps - 1) / c->live_steps);
     assert_memory_not_equal(px, was, sizeof px); /* the balls fall otherwise */
+    assert_true(c->live_behind == 0.0f);
     for (int i = 0; i < 3; i++)
         assert_true(live_undo(lv, now += 16));
     live_flush(lv);
