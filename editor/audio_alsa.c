@@ -11,6 +11,7 @@
 #include "audio.h"
 #include "clock.h"
 #include "synth.h"
+#include "wav.h"
 
 #define PERIOD 1024
 #define LATENCY_US 60000
@@ -58,10 +59,8 @@ static void *run(void *arg)
         a->pos += PERIOD;
         a->written += PERIOD;
         pthread_mutex_unlock(&a->lock);
-        for (int i = 0; i < PERIOD * 2; i++) {
-            float v = buf[i] < -1.0f ? -1.0f : buf[i] > 1.0f ? 1.0f : buf[i];
-            pcm[i] = (int16_t)(v * 32767.0f);
-        }
+        for (int i = 0; i < PERIOD * 2; i++)
+            pcm[i] = wav_sample(buf[i]);
         snd_pcm_sframes_t n = snd_pcm_writei(a->pcm, pcm, PERIOD);
         if (n < 0)
             snd_pcm_recover(a->pcm, (int)n, 1);

@@ -11,6 +11,7 @@
 #include "fsio.h"
 #include "soundtrack.h"
 #include "synth.h"
+#include "wav.h"
 
 /* renders the whole song, in one-second pieces so that *cancel (if given) can stop it;
  * the synth state (about 1 MiB) lives on the heap */
@@ -231,9 +232,6 @@ void soundtrack_free(soundtrack *st)
     memset(st, 0, sizeof *st);
 }
 
-static void put16(uint8_t *p, unsigned v) { p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); }
-static void put32(uint8_t *p, uint32_t v) { put16(p, v & 0xffff); put16(p + 2, v >> 16); }
-
 int soundtrack_write_wav(const soundtrack *st, const char *path, int first, int n)
 {
     FILE *f = fopen(path, "wb");
@@ -241,20 +239,8 @@ int soundtrack_write_wav(const soundtrack *st, const char *path, int first, int 
         fprintf(stderr, "%s: error: cannot write\n", path);
         return -1;
     }
-    uint32_t bytes = (uint32_t)n * 4;
     uint8_t h[44];
-    memcpy(h, "RIFF", 4);
-    put32(h + 4, 36 + bytes);
-    memcpy(h + 8, "WAVEfmt ", 8);
-    put32(h + 16, 16);
-    put16(h + 20, 1); /* PCM */
-    put16(h + 22, 2);
-    put32(h + 24, SYNTH_RATE);
-    put32(h + 28, SYNTH_RATE * 4);
-    put16(h + 32, 4);
-    put16(h + 34, 16);
-    memcpy(h + 36, "data", 4);
-    put32(h + 40, bytes);
+    wav_header(h, (uint32_t)n);
     int ok = fwrite(h, 1, 44, f) == 44;
     float buf[2 * 1024];
     uint8_t pcm[4 * 1024];
@@ -262,8 +248,9 @@ int soundtrack_write_wav(const soundtrack *st, const char *path, int first, int 
         int k = n - done < 1024 ? n - done : 1024;
         soundtrack_read(st, first + done, buf, k);
         for (int i = 0; i < 2 * k; i++) {
-            float v = buf[i] < -1.0f ? -1.0f : buf[i] > 1.0f ? 1.0f : buf[i];
-            put16(pcm + 2 * i, (unsigned)(int16_t)(v * 32767.0f) & 0xffff);
+            uint16_t v = (uint16_t)wav_sample(buf[i]);
+            pcm[2 * i] = (uint8_t)v;
+            pcm[2 * i + 1] = (uint8_t)(v >> 8);
         }
         ok = fwrite(pcm, 4, (size_t)k, f) == (size_t)k;
     }

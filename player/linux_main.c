@@ -9,6 +9,7 @@
 #include "image.h"
 #include "offscreen.h"
 #include "synth.h"
+#include "wav.h"
 
 static const char usage[] =
     "usage: demo --time T [--frames N] [--fps F] [--size WxH] [--samples S] --out DIR\n"
@@ -20,18 +21,6 @@ static int fail(const char *what, const char *arg)
 {
     fprintf(stderr, "demo: error: %s%s\n%s", what, arg, usage);
     return 2;
-}
-
-static void put16(FILE *f, unsigned v)
-{
-    fputc((int)(v & 0xff), f);
-    fputc((int)((v >> 8) & 0xff), f);
-}
-
-static void put32(FILE *f, unsigned long v)
-{
-    put16(f, (unsigned)(v & 0xffff));
-    put16(f, (unsigned)(v >> 16));
 }
 
 /* the song from its frozen binary form, 16-bit as `hotloop render --wav` and demo.exe write it */
@@ -54,28 +43,24 @@ static int write_wav(const char *path)
         free(sy);
         return 1;
     }
-    fwrite("RIFF", 1, 4, f);
-    put32(f, 36 + (unsigned long)n * 4);
-    fwrite("WAVEfmt ", 1, 8, f);
-    put32(f, 16);
-    put16(f, 1);
-    put16(f, 2);
-    put32(f, SYNTH_RATE);
-    put32(f, SYNTH_RATE * 4);
-    put16(f, 4);
-    put16(f, 16);
-    fwrite("data", 1, 4, f);
-    put32(f, (unsigned long)n * 4);
+    uint8_t h[44];
+    wav_header(h, (uint32_t)n);
+    int ok = fwrite(h, 1, sizeof h, f) == sizeof h;
     float buf[2 * 1024];
-    for (int done = 0; done < n; done += 1024) {
+    uint8_t pcm[4 * 1024];
+    for (int done = 0; done < n && ok; done += 1024) {
         int k = n - done < 1024 ? n - done : 1024;
         synth_render(sy, buf, k);
         for (int i = 0; i < 2 * k; i++) {
-            float v = buf[i] < -1.0f ? -1.0f : buf[i] > 1.0f ? 1.0f : buf[i];
-            put16(f, (unsigned)(int16_t)(v * 32767.0f) & 0xffff);
+            uint16_t v = (uint16_t)wav_sample(buf[i]);
+            pcm[2 * i] = (uint8_t)v;
+            pcm[2 * i + 1] = (uint8_t)(v >> 8);
         }
+        ok = fwrite(pcm, 4, (size_t)k, f) == (size_t)k;
     }
-    int rc = fclose(f) ? 1 : 0;
+    int rc = fclose(f) || !ok ? 1 : 0;
+    if (rc)
+        fprintf(stderr, "%s: error: cannot write\n", path);
     free(s);
     free(sy);
     return rc;

@@ -9,6 +9,7 @@
 #include "frozen.h"
 #include "gl.h"
 #include "synth.h"
+#include "wav.h"
 
 void entry(void);
 
@@ -163,10 +164,8 @@ void entry(void)
         if (done % (64 * 1024) == 0)
             progress(dc, w, h, (float)done / (float)n);
         synth_render(sy, buf, k);
-        for (int i = 0; i < 2 * k; i++) {
-            float v = buf[i] < -1.0f ? -1.0f : buf[i] > 1.0f ? 1.0f : buf[i];
-            pcm[2 * done + i] = (int16_t)(v * 32767.0f);
-        }
+        for (int i = 0; i < 2 * k; i++)
+            pcm[2 * done + i] = wav_sample(buf[i]);
     }
     free(sy);
     progress(dc, w, h, 1.0f);
