@@ -127,3 +127,8 @@ player-win64: $(RELEASE)/demo64.exe
 ifneq ($(filter $(BUILD)/%,$(RELEASE)),$(RELEASE))
 -include $(shell find $(RELEASE) -name '*.d' 2>/dev/null)
 endif
+
+# a change of flags here builds the players again
+$(WIN_OBJ) $(WIN64_OBJ) $(filter $(RELEASE)/%,$(LINUX_OBJ)) \
+$(addprefix $(RELEASE)/,frozen.win32.o frozen.win64.o frozen.linux.o stub.win32.o stub.win64.o unpack.win32.o \
+                        unpack.win64.o packed.win32.o packed.win64.o): player/player.mk
