@@ -56,8 +56,9 @@ FORCE:
 
 # the packed data follows the model: a change to engine/unpack.* packs again. Each byte's
 # cost goes beside it, for the export's size report.
-$(RELEASE)/packed.win32.c: $(RELEASE)/demo.raw.exe engine/unpack.c engine/unpack.h $(RELEASE)/pack.flags
-	$(PACKER) pack $(PACKFLAGS) --costs $(@:.c=.costs) $< $@
+$(RELEASE)/packed.win32.c $(RELEASE)/packed.win32.costs &: $(RELEASE)/demo.raw.exe engine/unpack.c engine/unpack.h \
+                                                          $(RELEASE)/pack.flags
+	$(PACKER) pack $(PACKFLAGS) --costs $(RELEASE)/packed.win32.costs $< $(RELEASE)/packed.win32.c
 
 # the stub's own loops stay loops (it has no memset to call)
 STUB_CFLAGS = -fno-tree-loop-distribute-patterns -fno-builtin
@@ -86,7 +87,7 @@ $(RELEASE)/demo: $(LINUX_OBJ) $(RELEASE)/frozen.linux.o
 	$(CC) $(LDFLAGS) -o $@ $^ -lEGL -lOpenGL -lm
 
 .PHONY: players
-players: $(RELEASE)/demo.exe $(RELEASE)/demo
+players: $(RELEASE)/demo.exe $(RELEASE)/packed.win32.costs $(RELEASE)/demo
 
 # --- the same Win32 player for x86-64: for running the release under wine64 where the
 # kernel runs no 32-bit code (ia32_emulation=off); not the release itself
