@@ -467,15 +467,19 @@ static void frame(editor *e, double now, double dt, int *first)
     pn->low_res = low;
     pn->render_w = e->rt.w;
     pn->render_h = e->rt.h;
+    int behind = 0;
     if (e->rt.fbo && (pn->dirty || *first)) {
         double t0 = clock_ms();
         gl.BindFramebuffer(GL_FRAMEBUFFER, e->rt.fbo);
-        demo_frame(live_demo(e->lv), (float)tl->t);
+        demo_frame(dm, (float)tl->t);
         gl.Finish(); /* so the time measured is the GPU's too */
         pn->render_ms = clock_ms() - t0;
-        pn->dirty = 0;
+        for (int i = 0; i < demo_scene_count(dm); i++)
+            behind |= demo_scene(dm, i)->live_behind > 0.0f;
+        /* a simulation still catching up after an edit: draw again next time round, paused too */
+        pn->dirty = behind;
     }
-    if (e->shot && e->rt.fbo) {
+    if (e->shot && e->rt.fbo && !behind) { /* a screenshot waits for the exact picture */
         screenshot(&e->rt, e->o->project, tl->t, pn->note, sizeof pn->note);
         e->shot = 0;
     }

@@ -86,14 +86,17 @@ static void *run_trial(void *arg)
     return NULL;
 }
 
-/* Each round tries, for each model in turn, its mask with each of the 8 bits flipped (all 8
- * at once, on as many threads) and keeps the best if it packs smaller; rounds go on until one
- * changes nothing. A few hundred packs: minutes for a demo's player. */
+/* Each round tries, for each model in turn, its mask with each of the 8 bits flipped (as many
+ * at once as there are cores, up to 8: each pack holds its own tables) and keeps the best if it
+ * packs smaller; rounds go on until one changes nothing. A few hundred packs: under a minute
+ * for a demo's player on two cores. */
 long pack_search(const uint8_t *in, size_t n, uint8_t *masks, int rounds, pack_progress progress, void *user)
 {
     trial t[8];
     pthread_t th[8];
     int started[8];
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    int width = cores < 1 ? 1 : cores > 8 ? 8 : (int)cores;
     for (int j = 0; j < 8; j++)
         t[j] = (trial){ .in = in, .n = n };
     memcpy(t[0].mask, masks, UNPACK_MODELS);
@@ -107,20 +110,22 @@ long pack_search(const uint8_t *in, size_t n, uint8_t *masks, int rounds, pack_p
         for (int k = 0; k < UNPACK_MODELS; k++, done++) {
             if (progress)
                 progress(user, done, total, best);
-            for (int j = 0; j < 8; j++) {
-                memcpy(t[j].mask, masks, UNPACK_MODELS);
-                t[j].mask[k] ^= (uint8_t)(1u << j);
-                started[j] = !pthread_create(&th[j], NULL, run_trial, &t[j]);
-                if (!started[j])
-                    run_trial(&t[j]);
-            }
             int pick = -1, failed = 0;
-            for (int j = 0; j < 8; j++) {
-                if (started[j])
-                    pthread_join(th[j], NULL);
-                failed |= t[j].failed;
-                if (!t[j].failed && (long)t[j].len < best)
-                    best = (long)t[j].len, pick = j;
+            for (int j0 = 0; j0 < 8; j0 += width) {
+                for (int j = j0; j < j0 + width && j < 8; j++) {
+                    memcpy(t[j].mask, masks, UNPACK_MODELS);
+                    t[j].mask[k] ^= (uint8_t)(1u << j);
+                    started[j] = !pthread_create(&th[j], NULL, run_trial, &t[j]);
+                    if (!started[j])
+                        run_trial(&t[j]);
+                }
+                for (int j = j0; j < j0 + width && j < 8; j++) {
+                    if (started[j])
+                        pthread_join(th[j], NULL);
+                    failed |= t[j].failed;
+                    if (!t[j].failed && (long)t[j].len < best)
+                        best = (long)t[j].len, pick = j;
+                }
             }
             if (failed)
                 return -1;
@@ -248,10 +253,25 @@ static int write_costs(const char *path, size_t n, size_t len, const float *cost
 int pack_main(int argc, char **argv)
 {
     const char *costs = NULL, *files[2] = { NULL, NULL };
-    int best = 0, nfiles = 0, usage = 0;
+    int best = 0, nfiles = 0, usage = 0, given = 0;
+    uint8_t mask[UNPACK_MODELS], *out = NULL;
+    memcpy(mask, pack_default_masks, sizeof mask);
     for (int i = 1; i < argc; i++)
         if (!strcmp(argv[i], "--best"))
             best = 1;
+        else if (!strcmp(argv[i], "--masks") && i + 1 < argc) {
+            /* UNPACK_MODELS numbers, 0 to 255, comma-separated: the contexts of an earlier --best */
+            const char *q = argv[++i];
+            for (given = 0; given < UNPACK_MODELS; given++) {
+                char *end;
+                unsigned long v = strtoul(q, &end, 0);
+                if (end == q || v > 255 || (*end != ',' && *end) || (*end == ',') != (given < UNPACK_MODELS - 1))
+                    break;
+                mask[given] = (uint8_t)v;
+                q = end + (*end == ',');
+            }
+            usage |= given != UNPACK_MODELS;
+        }
         else if (!strcmp(argv[i], "--costs") && i + 1 < argc)
             costs = argv[++i];
         else if (argv[i][0] == '-' || nfiles == 2)
@@ -259,7 +279,9 @@ int pack_main(int argc, char **argv)
         else
             files[nfiles++] = argv[i];
     if (usage || nfiles != 2) {
-        fprintf(stderr, "usage: hotloop pack [--best] [--costs FILE] PLAYER.exe OUT.c\n");
+        fprintf(stderr, "usage: hotloop pack [--best] [--masks M0,...,M%d] [--costs FILE] PLAYER.exe OUT.c\n"
+                        "  --masks: the model's %d context masks (0-255 each; what --best found), "
+                        "from which --best searches on\n", UNPACK_MODELS - 1, UNPACK_MODELS);
         return 2;
     }
     size_t len = 0;
@@ -282,8 +304,6 @@ int pack_main(int argc, char **argv)
         return 1;
     }
     unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
-    uint8_t mask[UNPACK_MODELS], *out = NULL;
-    memcpy(mask, pack_default_masks, sizeof mask);
     size_t n = 0;
     float *cost = costs ? malloc(im.size * sizeof *cost + 1) : NULL;
     if ((costs && !cost) || (best && pack_search(im.img, im.size, mask, 4, print_progress, (void *)files[0]) < 0) ||

@@ -40,9 +40,10 @@ typedef struct pack_image {
 /* Reads a linked PE file into im. Errors (not a PE, relocations, TLS, ...) go to err. */
 int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t errn);
 
-/* hotloop pack [--best] [--costs FILE] IN.exe OUT.c: writes the packed image of IN as C
- * source for the stub; --best searches for the file's own masks first (pack_search), --costs
- * writes what each byte cost (for the export's size report). */
+/* hotloop pack [--best] [--masks M0,...] [--costs FILE] IN.exe OUT.c: writes the packed image
+ * of IN as C source for the stub; --masks packs with given masks (what an earlier --best
+ * found), --best searches for the file's own first (pack_search, from --masks or the
+ * defaults), --costs writes what each byte cost (for the export's size report). */
 int pack_main(int argc, char **argv);
 
 #endif

@@ -238,6 +238,10 @@ void demo_frame(demo *dm, float t)
     c->t = local;
     c->cur = NULL;
     c->clip = (vec4){ 0, 0, 0, 0 };
+#ifndef HL_PLAYER
+    for (int k = 0; k < dm->count; k++) /* only the scene drawn now may be behind */
+        dm->scenes[k].live_behind = 0.0f;
+#endif
 
     /* a known GL state at the start of every frame: no state leaks between frames or scenes */
     gl.Viewport(0, 0, dm->width, dm->height);

@@ -27,6 +27,8 @@ size_t param_float_pack(float v, uint8_t out[5])
         if (!(x > -16777216.0 && x < 16777216.0)) /* NaN too */
             break;
         int32_t m = (int32_t)(x < 0.0 ? x - 0.5 : x + 0.5);
+        if (m <= -16777216 || m >= 16777216) /* rounded up to 2^24: no longer exact as a float */
+            break;
         float back = (float)m / pow10_(k);
         if (!memcmp(&back, &v, sizeof v)) { /* bit for bit: -0 stays raw */
             u = (m < 0 ? ~((uint32_t)m << 1) : (uint32_t)m << 1) << 3 | (uint32_t)k;

@@ -103,6 +103,9 @@ expect "export: a bad --budget" 2 'budget wants bytes or KiB' "$hl" export --bud
 expect "pack: usage" 2 'usage: hotloop pack' "$hl" pack
 expect "pack: an unknown option" 2 'usage: hotloop pack' "$hl" pack --fast a.exe b.c
 expect "pack: --costs without a file" 2 'usage: hotloop pack' "$hl" pack a.exe b.c --costs
+expect "pack: too few masks" 2 'usage: hotloop pack' "$hl" pack --masks 1,2,3 a.exe b.c
+expect "pack: a mask over 255" 2 'usage: hotloop pack' "$hl" pack --masks 0,1,2,3,4,5,6,7,8,256 a.exe b.c
+expect "pack: a mask that is no number" 2 'usage: hotloop pack' "$hl" pack --masks 0,1,2,3,4,5,6,7,8,x a.exe b.c
 printf 'not a program\n' >"$tmp/not.exe"
 expect "pack: not a PE file" 1 "not.exe: error: not an executable" "$hl" pack "$tmp/not.exe" "$tmp/out.c"
 head -c 200 /bin/ls >"$tmp/elf.exe"

@@ -160,4 +160,27 @@ grep -q 'opens now' "$log" && grep -q 'editing' "$log" && ok "fixed on disk: the
     || bad "fixed on disk: the project opens" "$(cat "$log")"
 kill "$ed_pid" 2>/dev/null; wait "$ed_pid"; ed_pid=""
 
+# paused late in the physics scene, a save that changes gravity: the re-simulation runs over
+# the next frames with no input, and the balls end up elsewhere (the viewport, not the panels)
+mkdir -p "$tmp/g"
+cp -r project.ini scenes shaders "$tmp/g/"
+"$hl" edit "$tmp/g" --size 320x180 --time 136 --paused --no-audio >"$log" 2>&1 &
+ed_pid=$!
+for _ in $(seq 300); do grep -q 'editing' "$log" && break; kill -0 "$ed_pid" 2>/dev/null || break; sleep 0.1; done
+sleep 1
+view() { xwd -root -silent | convert xwd:- -crop 300x160+310+10 +repage "png:$1"; }
+view "$tmp/g0.png"
+sed 's/^gravity *= *9.81/gravity = 2.5/' "$tmp/g/scenes/physics.ini" >"$tmp/physics.ini.new"
+mv "$tmp/physics.ini.new" "$tmp/g/scenes/physics.ini"
+moved=0
+for _ in $(seq 60); do
+    sleep 0.5
+    view "$tmp/g1.png"
+    moved=$(compare -metric AE "$tmp/g0.png" "$tmp/g1.png" null: 2>&1 | cut -d' ' -f1)
+    [ "${moved%.*}" -gt 500 ] 2>/dev/null && break
+done
+[ "${moved%.*}" -gt 500 ] 2>/dev/null && ok "gravity saved while paused: the balls moved ($moved px) with no input" \
+    || bad "gravity saved while paused: the balls moved with no input ($moved px)" "$(cat "$log")"
+kill "$ed_pid" 2>/dev/null; wait "$ed_pid"; ed_pid=""
+
 finish

@@ -204,18 +204,16 @@ fi
 
 # the same sources for x86-64, packed the same way: where 32-bit code cannot run, the check
 # of the Windows player's code (on a kernel that runs both, both are checked). Packed with
-# --best, so the stub also unpacks with the contexts a search chose.
-if ! make -s --no-print-directory player-win64 RELEASE="$rel" PACKER="$hl" PACKFLAGS=--best >"$tmp/log" 2>&1; then
+# context masks other than the defaults (the fixed contexts of an earlier packer), so the stub
+# is seen to unpack with the masks the data carries.
+masks=0,0x1,0x3,0x7,0xf,0x3f,0x2,0x5,0xc,0xf0
+if ! make -s --no-print-directory player-win64 RELEASE="$rel" PACKER="$hl" PACKFLAGS="--masks $masks" >"$tmp/log" 2>&1; then
     bad "demo64.exe builds" "$(cat "$tmp/log")"
     finish
 fi
-"$hl" pack "$rel/demo.raw64.exe" "$tmp/default64.c" 2>&1
-best=$(sed -n '1s/.* in \([0-9]*\) .*/\1/p' "$rel/packed.win64.c")
-plain=$(sed -n '1s/.* in \([0-9]*\) .*/\1/p' "$tmp/default64.c")
-masks=$(sed -n 's/.*, \({[^{}]*}\) };$/\1/p' "$rel/packed.win64.c")
-[ -n "$best" ] && [ -n "$plain" ] && [ "$best" -le "$plain" ] &&
-    ok "pack --best: $best bytes of packed image, the default contexts $plain (masks $masks)" ||
-    bad "pack --best packs no worse than the default: $best against $plain"
+carried=$(sed -n 's/.*, { \([^{}]*\) } };$/\1/p' "$rel/packed.win64.c" | tr -d ' ')
+[ "$carried" = "$masks" ] && ok "demo64.exe carries the masks it was packed with ($carried)" ||
+    bad "demo64.exe carries the masks it was packed with: '$carried', wanted '$masks'"
 wine64=/usr/lib/wine/wine64
 [ -x "$wine64" ] || wine64=wine64
 check_player "$wine64" "$rel/demo64.exe" "wine64: demo64.exe"

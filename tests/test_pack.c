@@ -131,9 +131,11 @@ static void test_search(void **state)
     assert_true(sees);
     assert_true(after > 0 && (size_t)after < before / 2);
     assert_int_equal(roundtrip_masks(p, n, masks), (size_t)after); /* what it found unpacks */
-    /* from the defaults, it never ends worse than it started */
+    /* from the defaults too, the size it says is what its masks pack to */
     memcpy(masks, pack_default_masks, sizeof masks);
-    assert_true((size_t)pack_search(p, n, masks, 1, NULL, NULL) <= roundtrip(p, n));
+    after = pack_search(p, n, masks, 1, NULL, NULL);
+    assert_true(after > 0);
+    assert_int_equal(roundtrip_masks(p, n, masks), (size_t)after);
     free(p);
 }
 

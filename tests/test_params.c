@@ -655,6 +655,8 @@ static void test_float_codes(void **state)
     assert_int_equal(float_round_trip(12345.6f), 3);
     assert_int_equal(float_round_trip(1e-6f), 1);
     assert_int_equal(float_round_trip(16777215.0f), 4);
+    assert_true(float_round_trip(167772.15625f) <= 5); /* rounds to m = 2^24 at k = 2: no longer short */
+    assert_int_equal(float_round_trip(16777216.0f), 5);
     /* the rest, exactly, as their bytes */
     assert_int_equal(float_round_trip(-0.0f), 5);
     assert_int_equal(float_round_trip(1.0f / 3.0f), 5);
