@@ -171,6 +171,15 @@ static void key(editor *e, int k, int mods, int repeat)
     case GLFW_KEY_END: timeline_seek(tl, tl->length); break;
     case GLFW_KEY_PAGE_UP: timeline_jump_scene(tl, pj, -1); break;
     case GLFW_KEY_PAGE_DOWN: timeline_jump_scene(tl, pj, 1); break;
+    case GLFW_KEY_K: { /* the selected parameter's keys */
+        demo *dm = live_demo(e->lv);
+        if (pn->param >= 0 && pn->scene >= 0 && pn->scene < demo_scene_count(dm)) {
+            const scene_ctx *c = demo_scene(dm, pn->scene);
+            if (pn->param < c->params.count)
+                timeline_jump_key(tl, &c->params.items[pn->param], c->start, shift ? -1 : 1);
+        }
+        break;
+    }
     case GLFW_KEY_EQUAL: case GLFW_KEY_KP_ADD: timeline_set_speed(tl, tl->speed * 2); break;
     case GLFW_KEY_MINUS: case GLFW_KEY_KP_SUBTRACT: timeline_set_speed(tl, tl->speed * 0.5); break;
     case GLFW_KEY_TAB: if (!repeat) pn->overlay = !pn->overlay; break;

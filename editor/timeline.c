@@ -135,6 +135,20 @@ void timeline_clear_loop(timeline *tl)
     tl->loop_on = 0;
 }
 
+void timeline_jump_key(timeline *tl, const param *p, double scene_start, int dir)
+{
+    double half = frame_len(tl) * 0.5, to = -1.0;
+    for (int k = 0; p && k < p->nkeys; k++) {
+        double at = scene_start + p->keys[k].time;
+        if (dir > 0 && at > tl->t + half && (to < 0 || at < to))
+            to = at;
+        if (dir < 0 && at < tl->t - half && at >= 0 && (to < 0 || at > to))
+            to = at;
+    }
+    if (to >= 0)
+        timeline_seek(tl, to);
+}
+
 void timeline_jump_scene(timeline *tl, const project *p, int dir)
 {
     int i = scene_under(p, tl->t);

@@ -3,6 +3,7 @@
 #ifndef HL_TIMELINE_H
 #define HL_TIMELINE_H
 
+#include "params.h"
 #include "project.h"
 
 typedef struct timeline {
@@ -27,6 +28,9 @@ void timeline_set_in(timeline *tl);                    /* [ */
 void timeline_set_out(timeline *tl);                   /* ] */
 void timeline_clear_loop(timeline *tl);                /* Shift+L */
 void timeline_jump_scene(timeline *tl, const project *p, int dir); /* Page Up (-1) / Page Down (+1) */
+/* K / Shift+K: to the next (+1) or previous (-1) key of track p, its keys at scene_start + time;
+ * a key within half a frame of the playhead counts as passed. Nowhere to go: stays. */
+void timeline_jump_key(timeline *tl, const param *p, double scene_start, int dir);
 /* additions */
 void timeline_toggle_play(timeline *tl);               /* Space; from the end it starts over */
 double timeline_frame(const timeline *tl);             /* frame index nearest the playhead */

@@ -100,6 +100,34 @@ static void steps_are_frames(void **state)
     assert_true(tl.t == 3.14159);
 }
 
+static void key_jumps(void **state)
+{
+    (void)state;
+    timeline tl;
+    timeline_init(&tl, 35);
+    track_key keys[3] = { { .time = 1.0f }, { .time = 2.5f }, { .time = 4.0f } };
+    param p = { .keys = keys, .nkeys = 3 };
+    timeline_jump_key(&tl, &p, 10.0, +1); /* the keys of a scene that starts at 10 s */
+    assert_true(tl.t == 11.0);
+    timeline_jump_key(&tl, &p, 10.0, +1);
+    assert_true(tl.t == 12.5);
+    timeline_jump_key(&tl, &p, 10.0, +1);
+    assert_true(tl.t == 14.0);
+    timeline_jump_key(&tl, &p, 10.0, +1); /* none after the last: stays */
+    assert_true(tl.t == 14.0);
+    timeline_jump_key(&tl, &p, 10.0, -1);
+    assert_true(tl.t == 12.5);
+    timeline_seek(&tl, 12.5 + 0.004); /* within half a frame of a key: that key is passed */
+    timeline_jump_key(&tl, &p, 10.0, -1);
+    assert_true(tl.t == 11.0);
+    timeline_jump_key(&tl, &p, 10.0, -1); /* none before the first: stays */
+    assert_true(tl.t == 11.0);
+    param constant = { 0 };
+    timeline_jump_key(&tl, &constant, 10.0, +1); /* no keys: stays */
+    timeline_jump_key(&tl, NULL, 10.0, +1);
+    assert_true(tl.t == 11.0);
+}
+
 static void scene_jumps(void **state)
 {
     (void)state;
@@ -128,7 +156,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(advance_speed_and_end), cmocka_unit_test(loop_wraps), cmocka_unit_test(in_out_points),
-        cmocka_unit_test(steps_are_frames), cmocka_unit_test(scene_jumps),
+        cmocka_unit_test(steps_are_frames), cmocka_unit_test(scene_jumps), cmocka_unit_test(key_jumps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
