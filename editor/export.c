@@ -915,7 +915,8 @@ static int measure(exporter *x, export_sizes *s)
     snprintf(path, sizeof path, "%s/packed.win32.costs", x->out);
     size_t clen = 0;
     uint32_t head[2];
-    if (!(out = (uint8_t *)fsio_read(NULL, path, &clen)) || clen != sizeof head + im.size * sizeof *cost) {
+    if (!(out = (uint8_t *)fsio_read(NULL, path, &clen)) ||
+        clen != sizeof head + UNPACK_MODELS + im.size * sizeof *cost) {
         diag_error(path, 0, "the packer's costs are missing or do not match the player");
         goto done;
     }
@@ -928,7 +929,8 @@ static int measure(exporter *x, export_sizes *s)
     if (!(cost = malloc(im.size * sizeof *cost + 1)) || !(taken = calloc(1, im.size + 1)) ||
         !(by_len = malloc(sizeof *by_len * (size_t)(x->npiece + 1))))
         goto done;
-    memcpy(cost, out + sizeof head, im.size * sizeof *cost);
+    memcpy(s->mask, out + sizeof head, UNPACK_MODELS);
+    memcpy(cost, out + sizeof head + UNPACK_MODELS, im.size * sizeof *cost);
     double bits = 0;
     for (size_t i = im.text - im.first; i < im.text - im.first + im.text_size && i < im.size; i++)
         bits += cost[i];
@@ -1004,6 +1006,11 @@ static int size_report(exporter *x, size_t shaders_before)
                     "PE headers, imports, engine tables, padding");
         report_line(f, "unpacking stub", 0, s.stub, s.total, "its headers, imports, unpacker, 512-byte section padding");
         fprintf(f, "  %-18s %7ld %7ld  packed by `hotloop pack` (docs/export.md)\n", "total", s.linked, s.total);
+        /* the contexts, to keep what a search found: make players PACKFLAGS='--masks ...' */
+        fprintf(f, "  %-18s --masks ", "contexts");
+        for (int m = 0; m < UNPACK_MODELS; m++)
+            fprintf(f, "%s%#x", m ? "," : "", s.mask[m]);
+        fprintf(f, "%s\n", memcmp(s.mask, pack_default_masks, UNPACK_MODELS) ? " (searched)" : " (the defaults)");
         if (s.nobj)
             fprintf(f, "code and constants by object (the link map):\n");
         for (int i = 0; i < s.nobj; i++)

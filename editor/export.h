@@ -24,6 +24,7 @@ typedef struct export_sizes {
     long total;                   /* demo.exe, the file */
     long linked;                  /* demo.raw.exe, the player as linked */
     long stub;                    /* demo.exe's own headers, unpacker and imports */
+    unsigned char mask[16];       /* the packer's context masks (UNPACK_MODELS of them) */
     long raw[EXPORT_PARTS];       /* bytes of each part in demo.raw.exe */
     long packed[EXPORT_PARTS];    /* and what they cost packed (other: headers, imports, tables) */
     struct export_object {        /* the player's code and constants by object file (its link map) */

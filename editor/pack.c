@@ -240,13 +240,15 @@ static void print_progress(void *user, int done, int total, long best)
         fputc('\n', stderr);
 }
 
-/* what `--costs` writes: the image's bytes and the packed ones (uint32), then each image
- * byte's cost in bits (float), all in this machine's byte order */
-static int write_costs(const char *path, size_t n, size_t len, const float *cost)
+/* what `--costs` writes: the image's bytes and the packed ones (uint32), the context masks
+ * (UNPACK_MODELS bytes), then each image byte's cost in bits (float), all in this machine's
+ * byte order */
+static int write_costs(const char *path, size_t n, size_t len, const uint8_t *mask, const float *cost)
 {
     FILE *f = fopen(path, "wb");
     uint32_t head[2] = { (uint32_t)n, (uint32_t)len };
-    int bad = !f || fwrite(head, sizeof head, 1, f) != 1 || (n && fwrite(cost, sizeof *cost, n, f) != n);
+    int bad = !f || fwrite(head, sizeof head, 1, f) != 1 || fwrite(mask, 1, UNPACK_MODELS, f) != UNPACK_MODELS ||
+              (n && fwrite(cost, sizeof *cost, n, f) != n);
     return (f && fclose(f)) || bad ? -1 : 0;
 }
 
@@ -332,7 +334,7 @@ int pack_main(int argc, char **argv)
     if (!o || fclose(o)) {
         fprintf(stderr, "%s: error: cannot write\n", files[1]);
         rc = 1;
-    } else if (costs && write_costs(costs, im.size, n, cost)) {
+    } else if (costs && write_costs(costs, im.size, n, mask, cost)) {
         fprintf(stderr, "%s: error: cannot write\n", costs);
         rc = 1;
     }

@@ -54,10 +54,10 @@ $(RELEASE)/pack.flags: FORCE
 FORCE:
 .PHONY: FORCE
 
-# the packed data follows the model: a change to engine/unpack.* packs again. Each byte's
+# the packed data follows the model and the packer: a change to either packs again. Each byte's
 # cost goes beside it, for the export's size report.
 $(RELEASE)/packed.win32.c $(RELEASE)/packed.win32.costs &: $(RELEASE)/demo.raw.exe engine/unpack.c engine/unpack.h \
-                                                          $(RELEASE)/pack.flags
+                                                          $(RELEASE)/pack.flags $(PACKER)
 	$(PACKER) pack $(PACKFLAGS) --costs $(RELEASE)/packed.win32.costs $< $(RELEASE)/packed.win32.c
 
 # the stub's own loops stay loops (it has no memset to call)
@@ -108,7 +108,7 @@ $(RELEASE)/demo.raw64.exe: $(WIN64_OBJ) $(RELEASE)/frozen.win64.o
 	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -Wl,--image-base,$(PACK_BASE_WIN64) \
 	    -o $@ $^ $(WIN_LIBS)
 
-$(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe engine/unpack.c engine/unpack.h $(RELEASE)/pack.flags
+$(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe engine/unpack.c engine/unpack.h $(RELEASE)/pack.flags $(PACKER)
 	$(PACKER) pack $(PACKFLAGS) $< $@
 $(RELEASE)/stub.win64.o: player/stub_win32.c engine/unpack.h
 	$(WIN64_CC) $(WIN64_CFLAGS) $(STUB_CFLAGS) -c $< -o $@
