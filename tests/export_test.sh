@@ -29,6 +29,7 @@ if [ -f "$rel/demo.exe" ] && [ -x "$rel/demo" ]; then ok "export writes demo.exe
 grep -q '^\[6/6\]' <<<"$out" && grep -q 'code (.text)' <<<"$out" && grep -q '^  shaders ' <<<"$out" &&
     grep -q '^  song ' <<<"$out" && grep -q '^  params and tracks ' <<<"$out" &&
     grep -q '^code and constants by object' <<<"$out" && grep -q '^  engine/synth ' <<<"$out" &&
+    grep -qE '^  contexts +--masks 0,0x1,0x3,0x6,0x19,0xa2,0x2,0x5,0xc,0xc5 \(the defaults\)' <<<"$out" &&
     ok "progress per step and a size report" || bad "progress per step and a size report" "$out"
 size=$(stat -c %s "$rel/demo.exe")
 reported=$(sed -n 's/^demo.exe: \([0-9]*\) bytes.*/\1/p' <<<"$out")
