@@ -914,18 +914,14 @@ static int measure(exporter *x, export_sizes *s)
     unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
     snprintf(path, sizeof path, "%s/packed.win32.costs", x->out);
     size_t clen = 0;
-    uint32_t head[2];
-    if (!(out = (uint8_t *)fsio_read(NULL, path, &clen)) ||
-        clen != sizeof head + UNPACK_MODELS + im.size * sizeof *cost) {
+    uint32_t head[2] = { 0, 0 };
+    if ((out = (uint8_t *)fsio_read(NULL, path, &clen)) && clen >= sizeof head)
+        memcpy(head, out, sizeof head);
+    if (!out || head[0] != im.size || clen != sizeof head + UNPACK_MODELS + im.size * sizeof *cost) {
         diag_error(path, 0, "the packer's costs are missing or do not match the player");
         goto done;
     }
-    memcpy(head, out, sizeof head);
     n = head[1];
-    if (head[0] != im.size) {
-        diag_error(path, 0, "the packer's costs do not match the player");
-        goto done;
-    }
     if (!(cost = malloc(im.size * sizeof *cost + 1)) || !(taken = calloc(1, im.size + 1)) ||
         !(by_len = malloc(sizeof *by_len * (size_t)(x->npiece + 1))))
         goto done;

@@ -16,14 +16,12 @@ int pack_compress(const uint8_t *in, size_t n, const uint8_t *masks, uint8_t **o
 {
     /* arithmetic coding never grows a byte by more than a bit or so */
     size_t cap = n + n / 8 + 16, k = 0;
-    uint8_t *o = malloc(cap);
+    uint8_t *o = malloc(cap), *g;
     unpack_model *m = malloc(sizeof *m);
     unsigned bits = unpack_table_bits(n);
     uint16_t *tables = calloc(1, UNPACK_TABLE_BYTES(bits));
-    if (!o || !m || !tables) {
-        free(o), free(m), free(tables);
-        return -1;
-    }
+    if (!o || !m || !tables)
+        goto fail;
     unpack_model_init(m, tables, bits, masks);
     uint32_t lo = 0, hi = 0xffffffffu;
     for (size_t i = 0; i < n; i++) {
@@ -39,11 +37,8 @@ int pack_compress(const uint8_t *in, size_t n, const uint8_t *masks, uint8_t **o
             unpack_update(m, bit);
             while (!((lo ^ hi) & 0xff000000u)) {
                 if (k == cap) {
-                    uint8_t *g = realloc(o, cap *= 2);
-                    if (!g) {
-                        free(o), free(m), free(tables);
-                        return -1;
-                    }
+                    if (!(g = realloc(o, cap *= 2)))
+                        goto fail;
                     o = g;
                 }
                 o[k++] = (uint8_t)(hi >> 24);
@@ -55,17 +50,17 @@ int pack_compress(const uint8_t *in, size_t n, const uint8_t *masks, uint8_t **o
             cost[i] = (float)spent;
     }
     /* all of lo: the decoder reads four bytes ahead, and so finds them all here */
-    uint8_t *g = k + 4 > cap ? realloc(o, k + 4) : o;
-    if (!g) {
-        free(o), free(m), free(tables);
-        return -1;
-    }
+    if (!(g = k + 4 > cap ? realloc(o, k + 4) : o))
+        goto fail;
     o = g;
     for (int s = 24; s >= 0; s -= 8)
         o[k++] = (uint8_t)(lo >> s);
     free(m), free(tables);
     *out = o, *out_len = k;
     return 0;
+fail:
+    free(o), free(m), free(tables);
+    return -1;
 }
 
 /* ---- the search for a file's own masks ---- */
@@ -252,28 +247,32 @@ static int write_costs(const char *path, size_t n, size_t len, const uint8_t *ma
     return (f && fclose(f)) || bad ? -1 : 0;
 }
 
+/* --masks: UNPACK_MODELS numbers from 0 to 255, comma-separated (what an earlier --best
+ * found); -1 if q is not that */
+static int parse_masks(const char *q, uint8_t *mask)
+{
+    for (int k = 0; k < UNPACK_MODELS; k++) {
+        char *end;
+        unsigned long v = strtoul(q, &end, 0);
+        if (end == q || v > 255 || *end != (k < UNPACK_MODELS - 1 ? ',' : '\0'))
+            return -1;
+        mask[k] = (uint8_t)v;
+        q = end + 1;
+    }
+    return 0;
+}
+
 int pack_main(int argc, char **argv)
 {
     const char *costs = NULL, *files[2] = { NULL, NULL };
-    int best = 0, nfiles = 0, usage = 0, given = 0;
+    int best = 0, nfiles = 0, usage = 0;
     uint8_t mask[UNPACK_MODELS], *out = NULL;
     memcpy(mask, pack_default_masks, sizeof mask);
     for (int i = 1; i < argc; i++)
         if (!strcmp(argv[i], "--best"))
             best = 1;
-        else if (!strcmp(argv[i], "--masks") && i + 1 < argc) {
-            /* UNPACK_MODELS numbers, 0 to 255, comma-separated: the contexts of an earlier --best */
-            const char *q = argv[++i];
-            for (given = 0; given < UNPACK_MODELS; given++) {
-                char *end;
-                unsigned long v = strtoul(q, &end, 0);
-                if (end == q || v > 255 || (*end != ',' && *end) || (*end == ',') != (given < UNPACK_MODELS - 1))
-                    break;
-                mask[given] = (uint8_t)v;
-                q = end + (*end == ',');
-            }
-            usage |= given != UNPACK_MODELS;
-        }
+        else if (!strcmp(argv[i], "--masks") && i + 1 < argc)
+            usage |= parse_masks(argv[++i], mask);
         else if (!strcmp(argv[i], "--costs") && i + 1 < argc)
             costs = argv[++i];
         else if (argv[i][0] == '-' || nfiles == 2)

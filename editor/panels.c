@@ -447,9 +447,8 @@ void panels_status(panels *p, ui_rect r, int flags)
         ui_text_colored(COL_DIM, p->renderer);
         demo *dm = live_demo(p->lv);
         for (int i = 0; i < demo_scene_count(dm); i++) {
-            const scene_ctx *c = demo_scene(dm, i);
-            int under = p->tl->t >= c->start && p->tl->t < c->start + c->length; /* the one drawn */
-            if (under && c->live_behind > 0.0f) {
+            const scene_ctx *c = demo_scene(dm, i); /* only the scene drawn last can be behind */
+            if (c->live_behind > 0.0f) {
                 char line[96];
                 snprintf(line, sizeof line, "%s: simulating again, %.0f%% to go", c->name, 100.0 * c->live_behind);
                 ui_text_colored(COL_WARN, line);

@@ -13,9 +13,30 @@
 #include "synth.h"
 #include "wav.h"
 
-/* renders the whole song, in one-second pieces so that *cancel (if given) can stop it;
- * the synth state (about 1 MiB) lives on the heap */
-static float *render(const song *s, int *frames, const atomic_int *cancel)
+/* the level table of frames samples (malloc'd, *n entries), or NULL when out of memory:
+ * each entry's RMS over both channels in dB, -60 to 0 as 0 to 255 */
+static uint8_t *levels_of(const float *samples, int frames, int *n)
+{
+    *n = (frames + SOUNDTRACK_LEVEL_FRAMES - 1) / SOUNDTRACK_LEVEL_FRAMES;
+    uint8_t *p = malloc((size_t)*n + 1);
+    for (int i = 0; p && i < *n; i++) {
+        double sum = 0;
+        int f0 = i * SOUNDTRACK_LEVEL_FRAMES, f1 = f0 + SOUNDTRACK_LEVEL_FRAMES < frames ? f0 + SOUNDTRACK_LEVEL_FRAMES : frames;
+        for (int f = f0; f < f1; f++)
+            for (int c = 0; c < 2; c++)
+                sum += (double)samples[2 * (size_t)f + c] * samples[2 * (size_t)f + c];
+        double db = sum > 0 ? 10.0 * log10(sum / (2.0 * (f1 - f0))) : -100.0;
+        double v = (db + 60.0) * (255.0 / 60.0);
+        p[i] = (uint8_t)(v <= 0 ? 0 : v >= 255 ? 255 : (int)(v + 0.5));
+    }
+    if (!p)
+        *n = 0;
+    return p;
+}
+
+/* renders the whole song, in one-second pieces so that *cancel (if given) can stop it, and
+ * its level table; the synth state (about 1 MiB) lives on the heap */
+static float *render(const song *s, int *frames, uint8_t **levels, int *nlevels, const atomic_int *cancel)
 {
     synth *sy = malloc(sizeof *sy);
     int n = synth_length(s);
@@ -36,28 +57,8 @@ static float *render(const song *s, int *frames, const atomic_int *cancel)
     }
     free(sy);
     *frames = n;
+    *levels = levels_of(buf, n, nlevels);
     return buf;
-}
-
-/* the level table of frames samples (malloc'd, *n entries), or NULL when out of memory:
- * each entry's RMS over both channels in dB, -60 to 0 as 0 to 255 */
-static uint8_t *levels_of(const float *samples, int frames, int *n)
-{
-    *n = (frames + SOUNDTRACK_LEVEL_FRAMES - 1) / SOUNDTRACK_LEVEL_FRAMES;
-    uint8_t *p = malloc((size_t)*n + 1);
-    for (int i = 0; p && i < *n; i++) {
-        double sum = 0;
-        int f0 = i * SOUNDTRACK_LEVEL_FRAMES, f1 = f0 + SOUNDTRACK_LEVEL_FRAMES < frames ? f0 + SOUNDTRACK_LEVEL_FRAMES : frames;
-        for (int f = f0; f < f1; f++)
-            for (int c = 0; c < 2; c++)
-                sum += (double)samples[2 * (size_t)f + c] * samples[2 * (size_t)f + c];
-        double db = sum > 0 ? 10.0 * log10(sum / (2.0 * (f1 - f0))) : -100.0;
-        double v = (db + 60.0) * (255.0 / 60.0);
-        p[i] = (uint8_t)(v <= 0 ? 0 : v >= 255 ? 255 : (int)(v + 0.5));
-    }
-    if (!p)
-        *n = 0;
-    return p;
 }
 
 /* reads and parses path into a new song (malloc'd), or NULL with the errors in *errors */
@@ -88,7 +89,7 @@ static int parse_and_render(soundtrack *out, const char *path)
         return errors;
     double t0 = clock_ms();
     int frames = 0;
-    float *samples = render(s, &frames, NULL);
+    float *samples = render(s, &frames, &out->levels, &out->nlevels, NULL);
     if (!samples) {
         diag_error(path, 0, "out of memory rendering the song");
         free(s);
@@ -98,7 +99,6 @@ static int parse_and_render(soundtrack *out, const char *path)
     free(s);
     out->samples = samples;
     out->frames = frames;
-    out->levels = levels_of(samples, frames, &out->nlevels);
     out->render_ms = clock_ms() - t0;
     return 0;
 }
@@ -120,9 +120,7 @@ static void *job_run(void *arg)
 {
     soundtrack_job *j = arg;
     double t0 = clock_ms();
-    j->samples = render(j->song, &j->frames, &j->cancel);
-    if (j->samples)
-        j->levels = levels_of(j->samples, j->frames, &j->nlevels);
+    j->samples = render(j->song, &j->frames, &j->levels, &j->nlevels, &j->cancel);
     j->ms = clock_ms() - t0;
     atomic_store(&j->done, 1);
     return NULL;

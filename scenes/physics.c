@@ -58,7 +58,7 @@ typedef struct physics_state {
     program *lit, *balls, *glass, *floorp, *mask;
     GLint loc_ball, loc_ball_col;   /* of the balls program in use this frame */
 #ifndef HL_PLAYER
-    param seen[P_SIM_COUNT];        /* the simulation's inputs as simulated (keys: our copies) */
+    param_set seen;                 /* the parameters as last simulated (empty: unknown) */
     world_state *shown;             /* live editing: the state last drawn */
 #endif
 } physics_state;
@@ -194,28 +194,6 @@ static float first_change(const param *a, const param *b)
         return -1.0f;
     return i ? a->keys[i - 1].time : 0.0f;
 }
-
-/* keeps a copy of the simulation's inputs (keys included); -1 when out of memory */
-static int remember(physics_state *s, int i, const param *p)
-{
-    track_key *keys = NULL;
-    if (p->nkeys && !(keys = malloc(sizeof *keys * (size_t)p->nkeys)))
-        return -1;
-    if (p->nkeys)
-        memcpy(keys, p->keys, sizeof *keys * (size_t)p->nkeys);
-    free(s->seen[i].keys);
-    s->seen[i] = *p;
-    s->seen[i].keys = keys;
-    return 0;
-}
-
-static void forget(physics_state *s)
-{
-    for (int i = 0; i < P_SIM_COUNT; i++) {
-        free(s->seen[i].keys);
-        s->seen[i] = (param){ .nkeys = -1 }; /* differs from any parameter */
-    }
-}
 #endif
 
 static vec3 hsv(float h, float sat, float val)
@@ -272,10 +250,7 @@ static int init(scene_ctx *c)
     if (!s->sim)
         return -1;
 #ifndef HL_PLAYER
-    forget(s);
-    for (int i = 0; i < P_SIM_COUNT; i++)
-        if (remember(s, i, &c->params.items[s->h[P_SIM_FIRST + i]]))
-            s->seen[i].nkeys = -1;
+    params_clone(&s->seen, &c->params); /* out of memory: empty, so any edit simulates again */
 #endif
     /* run the whole scene once so every checkpoint exists: any later seek then costs
      * at most 30 steps (~8 ms) instead of a re-simulation from the start */
@@ -471,7 +446,6 @@ static void draw(scene_ctx *c, float t)
      * the last picture's balls staying until it arrives */
     const world_state *ws;
     int cost = sim_cost(s->sim, step);
-    c->live_behind = 0.0f;
     if (c->live_steps > 0 && s->shown && cost > c->live_steps) {
         sim_seek(s->sim, step - cost + c->live_steps);
         ws = s->shown;
@@ -537,7 +511,7 @@ static void release(scene_ctx *c)
     sim_destroy(s->sim);
     s->sim = NULL;
 #ifndef HL_PLAYER
-    forget(s);
+    params_free(&s->seen);
     free(s->shown);
     s->shown = NULL;
 #endif
@@ -558,21 +532,23 @@ static void changed(scene_ctx *c)
     if (!s->sim)
         return;
     float from = -1.0f;
-    for (int i = 0; i < P_SIM_COUNT; i++) {
-        const param *p = &c->params.items[s->h[P_SIM_FIRST + i]];
-        float t = s->seen[i].nkeys < 0 ? 0.0f : first_change(&s->seen[i], p);
+    for (int i = P_SIM_FIRST; i < P_SIM_FIRST + P_SIM_COUNT; i++) {
+        int h = s->h[i];
+        float t = h < s->seen.count ? first_change(&s->seen.items[h], &c->params.items[h]) : 0.0f;
         if (t < 0.0f)
             continue;
         /* read at time 0 only, all but the growth and the emission rate change from the start */
-        if (P_SIM_FIRST + i != P_GROW && P_SIM_FIRST + i != P_EMIT_RATE)
+        if (i != P_GROW && i != P_EMIT_RATE)
             t = 0.0f;
         from = from < 0.0f || t < from ? t : from;
-        if (remember(s, i, p))
-            s->seen[i].nkeys = -1, from = 0.0f;
     }
+    if (from < 0.0f)
+        return;
+    params_free(&s->seen);
+    params_clone(&s->seen, &c->params);
     if (from == 0.0f)
         sim_invalidate(s->sim, -1);
-    else if (from > 0.0f) /* the step before, in case of rounding: the state there is still good */
+    else /* the step before, in case of rounding: the state there is still good */
         sim_invalidate(s->sim, sim_step_of_time(s->sim, from) - 1);
 }
 #else

@@ -41,6 +41,13 @@ static const char *song_a = "tempo 120\nlength 2\ninstrument lead\n  osc saw\n  
 static const char *song_b = "tempo 120\nlength 3\ninstrument pad\n  osc triangle\n  amp 0.1 0.4 0.6 0.2\n"
                             "pattern p\n  E3:8 G3:8\narrange\n  0 pad p *6\n";
 
+/* saves text and loads it, as the editor does at start */
+static void load(soundtrack *st, const char *text)
+{
+    save(text);
+    assert_int_equal(soundtrack_load(st, path), 0);
+}
+
 /* polls until the background render is done (a render of seconds of music takes a
  * fraction of one; the limit only keeps a broken build from hanging) */
 static void wait_ready(soundtrack *st)
@@ -55,10 +62,8 @@ static void test_async_equals_load(void **state)
 {
     (void)state;
     soundtrack a, ref;
-    save(song_a);
-    assert_int_equal(soundtrack_load(&a, path), 0);
-    save(song_b);
-    assert_int_equal(soundtrack_load(&ref, path), 0);
+    load(&a, song_a);
+    load(&ref, song_b);
     assert_int_equal(soundtrack_reload_async(&a, path), 0);
     /* until the swap, the old song is what there is */
     assert_int_not_equal(a.frames, ref.frames);
@@ -79,8 +84,7 @@ static void test_levels(void **state)
 {
     (void)state;
     soundtrack a;
-    save(song_a);
-    assert_int_equal(soundtrack_load(&a, path), 0);
+    load(&a, song_a);
     assert_int_equal(a.nlevels, (a.frames + SOUNDTRACK_LEVEL_FRAMES - 1) / SOUNDTRACK_LEVEL_FRAMES);
     int loud = 0, quiet = 255;
     for (int i = 0; i < a.nlevels; i++) {
@@ -116,8 +120,7 @@ static void test_broken_save_changes_nothing(void **state)
 {
     (void)state;
     soundtrack a;
-    save(song_a);
-    assert_int_equal(soundtrack_load(&a, path), 0);
+    load(&a, song_a);
     int frames = a.frames;
     float first = a.samples[2 * 1000];
     errors = 0;
@@ -154,8 +157,7 @@ static void test_free_with_render_in_flight(void **state)
 {
     (void)state;
     soundtrack a;
-    save(song_a);
-    assert_int_equal(soundtrack_load(&a, path), 0);
+    load(&a, song_a);
     save(song_b);
     assert_int_equal(soundtrack_reload_async(&a, path), 0);
     soundtrack_free(&a); /* waits for the thread and frees its buffers (ASan: no leak) */
