@@ -3,13 +3,13 @@
  * physics and animation bit-identical between Linux and Win32 (SSE floats). */
 #include "hlmath.h"
 
-float m_sqrt(float x)
+HL_FLOATCALL float m_sqrt(float x)
 {
     /* one sqrtss instruction with -fno-math-errno; IEEE exact everywhere */
     return x > 0.0f ? __builtin_sqrtf(x) : 0.0f;
 }
 
-float m_floor(float x)
+HL_FLOATCALL float m_floor(float x)
 {
     if (!(x > -8388608.0f && x < 8388608.0f))
         return x; /* already integral (or NaN) */
@@ -17,9 +17,9 @@ float m_floor(float x)
     return t > x ? t - 1.0f : t;
 }
 
-float m_fract(float x) { return x - m_floor(x); }
+HL_FLOATCALL float m_fract(float x) { return x - m_floor(x); }
 
-float m_fmod(float x, float y)
+HL_FLOATCALL float m_fmod(float x, float y)
 {
     if (y == 0.0f)
         return 0.0f;
@@ -41,7 +41,7 @@ static float reduce(float x)
     return (x - k * 6.28125f) - k * 1.9353071795864769e-3f;
 }
 
-float m_sin(float x)
+HL_FLOATCALL float m_sin(float x)
 {
     float r = reduce(x);
     if (r > 0.5f * M_PI_F) /* fold into [-pi/2, pi/2] */
@@ -52,15 +52,15 @@ float m_sin(float x)
 }
 
 /* cos r = sin(pi/2 - |r|): reducing first keeps x + pi/2 from rounding away digits */
-float m_cos(float x) { return sin_poly(0.5f * M_PI_F - m_abs(reduce(x))); }
+HL_FLOATCALL float m_cos(float x) { return sin_poly(0.5f * M_PI_F - m_abs(reduce(x))); }
 
-float m_tan(float x)
+HL_FLOATCALL float m_tan(float x)
 {
     float c = m_cos(x);
     return c != 0.0f ? m_sin(x) / c : 1e30f;
 }
 
-float m_atan2(float y, float x)
+HL_FLOATCALL float m_atan2(float y, float x)
 {
     float ax = m_abs(x), ay = m_abs(y);
     if (ax == 0.0f && ay == 0.0f)
@@ -76,7 +76,7 @@ float m_atan2(float y, float x)
     return y < 0.0f ? -r : r;
 }
 
-float m_exp(float x)
+HL_FLOATCALL float m_exp(float x)
 {
     if (x > 88.0f)
         return 1e38f;
@@ -91,7 +91,7 @@ float m_exp(float x)
     return p * u.f;
 }
 
-float m_log(float x)
+HL_FLOATCALL float m_log(float x)
 {
     if (!(x > 0.0f))
         return -1e30f;
@@ -109,7 +109,7 @@ float m_log(float x)
     return l + (float)e * 0.693147181f;
 }
 
-float m_pow(float x, float y)
+HL_FLOATCALL float m_pow(float x, float y)
 {
     if (y == 0.0f)
         return 1.0f;

@@ -13,18 +13,25 @@ typedef struct vec4 { float x, y, z, w; } vec4;
 /* column-major, m[col*4 + row], as GL expects */
 typedef struct mat4 { float m[16]; } mat4;
 
-/* scalar routines (hlmath.c): accurate to a few ulp, deterministic */
-float m_sqrt(float x);
-float m_sin(float x);
-float m_cos(float x);
-float m_tan(float x);
-float m_atan2(float y, float x);
-float m_exp(float x);
-float m_log(float x);
-float m_pow(float x, float y);
-float m_floor(float x);
-float m_fract(float x);
-float m_fmod(float x, float y);
+/* scalar routines (hlmath.c): accurate to a few ulp, deterministic. On 32-bit x86 with SSE
+ * math (the Win32 release) they take and return floats in SSE registers, not through the
+ * stack and the x87 register the default convention uses: shorter calls. */
+#if defined(__i386__) && defined(__SSE2__)
+#define HL_FLOATCALL __attribute__((sseregparm))
+#else
+#define HL_FLOATCALL
+#endif
+HL_FLOATCALL float m_sqrt(float x);
+HL_FLOATCALL float m_sin(float x);
+HL_FLOATCALL float m_cos(float x);
+HL_FLOATCALL float m_tan(float x);
+HL_FLOATCALL float m_atan2(float y, float x);
+HL_FLOATCALL float m_exp(float x);
+HL_FLOATCALL float m_log(float x);
+HL_FLOATCALL float m_pow(float x, float y);
+HL_FLOATCALL float m_floor(float x);
+HL_FLOATCALL float m_fract(float x);
+HL_FLOATCALL float m_fmod(float x, float y);
 
 static inline float m_abs(float x) { return x < 0.0f ? -x : x; }
 static inline float m_min(float a, float b) { return a < b ? a : b; }

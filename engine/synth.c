@@ -31,7 +31,7 @@ typedef float v4u __attribute__((vector_size(16), may_alias, aligned(4)));
 #endif
 #endif
 
-NOINLINE static float exp2_(float x) { return m_exp(x * 0.69314718f); }
+NOINLINE HL_FLOATCALL static float exp2_(float x) { return m_exp(x * 0.69314718f); }
 /* m_clamp as maxss and minss rather than branches: the same for numbers and bounds not zero */
 static float clamp_(float x, float lo, float hi) { return m_min(m_max(x, lo), hi); }
 static int imin(int a, int b) { return a < b ? a : b; }
@@ -309,11 +309,17 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4])
         v->stage[0] = 0;
     k[LK_DA] = (v->env[0] * vel - k[LK_A0]) * (1.0f / SYNTH_BLOCK);
     float mod = 0.5f * (m0 + v->env[1]);
-    float lfo = c[SP_LFOPITCH] + c[SP_LFOCUT] > 0.0f ? m_sin(M_TAU_F * m_fract(c[SP_LFORATE] * time)) : 0.0f;
+    float lfo = m_sin(M_TAU_F * m_fract(c[SP_LFORATE] * time)); /* times a depth, often 0 */
     float note = v->ev.note + c[SP_TUNE];
     float inc = 1.8539227e-4f * /* Hz of MIDI note 0 over the rate */
                 exp2_((note + c[SP_ENVPITCH] * mod + lfo * c[SP_LFOPITCH] * 0.01f) * (1.0f / 12.0f));
-    float t[2][SYNTH_BLOCK] ALIGN = { { 0 } }, drive = c[SP_DRIVE] * 8.0f;
+    float drive = c[SP_DRIVE] * 8.0f;
+#if SYNTH_SMALL
+    float (*t)[SYNTH_BLOCK] = sy->osc;
+    memset(t, 0, sizeof sy->osc);
+#else
+    float t[2][SYNTH_BLOCK] ALIGN = { { 0 } };
+#endif
     for (int j = 0; j < v->nosc; j++)
         osc_block(v, j, m_min(inc * v->ratio[j], 0.45f), clamp_(c[SP_PW], 0.02f, 0.98f), t);
 #if !SYNTH_SMALL
@@ -453,13 +459,13 @@ static void render_block(synth *sy)
     /* the voices' sums into left, right, delay and reverb, by lane & 3: in the release by
      * frame, lane and bus, four buses at a time, in the vector code by bus, lane and frame */
 #if SYNTH_SMALL
-    float acc[SYNTH_BLOCK][4][4] ALIGN;
+    float (*acc)[4][4] = sy->acc; /* in the synth, where the frame's locals stay near */
 #define ACC(bus, l, i) acc[i][l][bus]
 #else
-    float acc[4][4][SYNTH_BLOCK] ALIGN;
+    float accv[4][4][SYNTH_BLOCK] ALIGN, (*acc)[4][SYNTH_BLOCK] = accv;
 #define ACC(bus, l, i) V4(&acc[bus][l][i])
 #endif
-    memset(acc, 0, sizeof acc);
+    memset(acc, 0, sizeof sy->acc); /* as large in either order */
     for (int i = 0; i < SYNTH_VOICES; i++)
         if (sy->voice[i].stage[0]) {
 #if SYNTH_SMALL

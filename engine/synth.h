@@ -45,10 +45,18 @@ typedef struct synth {
     float lp[2 + SYNTH_REVERB_LINES];   /* last inputs of the damping taps: delay, then reverb lines */
     float val[SONG_MAX_INSTR + 1][SP_COUNT];        /* parameters now: units, times as per-block rates */
     float buf[SYNTH_BLOCK * 2];                      /* the current block's output */
-    /* a lane per voice channel (voice v: lanes 2v, 2v+1), read four at a time */
-    float lane[SYNTH_BLOCK][2 * SYNTH_VOICES] __attribute__((aligned(16)));
-    float lk[14][2 * SYNTH_VOICES] __attribute__((aligned(16)));   /* lane coefficients (synth.c) */
-    float fs[2][2 * SYNTH_VOICES] __attribute__((aligned(16)));    /* lane filter states (vector code) */
+    union { /* a block's scratch, for the editor's vector code or for the release's scalar code */
+        struct {
+            /* a lane per voice channel (voice v: lanes 2v, 2v+1), read four at a time */
+            float lane[SYNTH_BLOCK][2 * SYNTH_VOICES] __attribute__((aligned(16)));
+            float lk[14][2 * SYNTH_VOICES] __attribute__((aligned(16)));   /* lane coefficients (synth.c) */
+            float fs[2][2 * SYNTH_VOICES] __attribute__((aligned(16)));    /* lane filter states */
+        };
+        struct {
+            float acc[SYNTH_BLOCK][4][4] __attribute__((aligned(16)));     /* the buses' sums (synth.c) */
+            float osc[2][SYNTH_BLOCK];              /* a voice's oscillators by channel */
+        };
+    };
     synth_voice voice[SYNTH_VOICES];
     synth_event event[SONG_MAX_EVENTS];
     float delay[2][SYNTH_DELAY_LEN + 4];    /* rings, their first four frames mirrored at the end */

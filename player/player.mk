@@ -20,8 +20,12 @@ PLAYER_SRC := $(addprefix engine/,gl.c hlmath.c mesh.c noise.c params.c physics.
 
 # --- Win32: i686, -Os, no C runtime (docs/export.md has what each flag saves)
 WIN_CC      ?= i686-w64-mingw32-gcc
+# -mpreferred-stack-boundary=2: the 4-byte stack the Win32 ABI promises, realigned only where a
+# variable asks for more; -mtune=pentium4 and -fno-expensive-optimizations: measured, the
+# smallest packed file (docs/size.md)
 WIN_CFLAGS  := -std=c11 -Os -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -Iengine -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
-               -msse2 -mfpmath=sse -fno-math-errno -ffunction-sections -fno-asynchronous-unwind-tables \
+               -msse2 -mfpmath=sse -fno-math-errno -mpreferred-stack-boundary=2 -mtune=pentium4 \
+               -fno-expensive-optimizations -ffunction-sections -fno-asynchronous-unwind-tables \
                -fno-unwind-tables -fno-stack-protector -fno-ident -mno-stack-arg-probe -fomit-frame-pointer \
                -MMD -MP
 # the whole stack committed up front: without stack probes a big frame must not skip the guard page
@@ -93,7 +97,8 @@ players: $(RELEASE)/demo.exe $(RELEASE)/packed.win32.costs $(RELEASE)/demo
 # kernel runs no 32-bit code (ia32_emulation=off); not the release itself
 WIN64_CC    ?= x86_64-w64-mingw32-gcc
 WIN64_OBJ   := $(patsubst %.c,$(RELEASE)/obj/win64/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
-WIN64_CFLAGS = $(filter-out -msse2 -mfpmath=sse,$(WIN_CFLAGS))
+# x86-64: SSE2 and a 16-byte stack are its ABI
+WIN64_CFLAGS = $(filter-out -msse2 -mfpmath=sse -mpreferred-stack-boundary=2 -mtune=pentium4,$(WIN_CFLAGS))
 
 $(RELEASE)/obj/win64/%.o: %.c
 	@mkdir -p $(dir $@)
