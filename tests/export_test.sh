@@ -130,18 +130,20 @@ export HOME="$tmp/home" WINEPREFIX="$tmp/prefix" WINEDEBUG=-all
 mkdir -p "$HOME"
 printf 'pcm.!default { type file; slave.pcm "null"; file "%s"; format "wav" }\n' "$tmp/cap.wav" >"$HOME/.asoundrc"
 start_xvfb || { bad "Xvfb did not start"; finish; }
-# check_player WINE EXE NAME: the window at a time in each scene against the Linux player's
-# frame, and the sound captured from the first of them against the song's render
+# check_player WINE EXE NAME [TIMES [PATIENCE [SECONDS]]]: the window at each time (default one
+# in each scene) against the Linux player's frame, and SECONDS (default 2; "all": to the end) of
+# the sound captured from the first of them against the song's render; PATIENCE multiplies the
+# waits (an emulated CPU)
 check_player() {
-    local wine=$1 exe=$2 name=$3 first=1 t best res pid
+    local wine=$1 exe=$2 name=$3 times=${4:-20 70 120 170} p=${5:-1} secs=${6:-2} first=1 t best res pid want
     rm -f "$tmp/cap.wav"
-    for t in 20 70 120 170; do
+    for t in $times; do
         # the window has no multisampling: the reference neither
         [ -f "$tmp/w$t/frame_00000.png" ] || "$rel/demo" --time "$t" --samples 0 --out "$tmp/w$t" >/dev/null 2>&1
-        timeout 90 "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
+        timeout $((90 * p)) "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
         pid=$!
         best=""
-        for _ in $(seq 60); do
+        for _ in $(seq $((60 * p))); do
             sleep 0.5
             kill -0 "$pid" 2>/dev/null || break
             xwd -root -silent 2>/dev/null | convert xwd:- -crop 640x360+0+0 +repage "$tmp/shot.png" 2>/dev/null || continue
@@ -150,8 +152,11 @@ check_player() {
         done
         # the audio check below wants two seconds of sound: the picture may match sooner
         if [ "$first" = 1 ]; then
-            for _ in $(seq 40); do
-                [ "$(stat -c %s "$tmp/cap.wav" 2>/dev/null || echo 0)" -gt $((44 + 44100 * 4 * 2)) ] && break
+            if [ "$secs" = all ]; then want=$(($(stat -c %s "$tmp/song.wav") - 44100 * 4 * t)); else
+                want=$((44 + 44100 * 4 * secs)); fi
+            # waits of half a second: for the sound's own length (it may play in real time) and more
+            for _ in $(seq $((40 * p + want / (44100 * 2)))); do
+                [ "$(stat -c %s "$tmp/cap.wav" 2>/dev/null || echo 0)" -ge "$want" ] && break
                 kill -0 "$pid" 2>/dev/null || break
                 sleep 0.5
             done
@@ -184,14 +189,25 @@ PY
     done
 }
 
-w32=$(timeout 60 wine "$rel/demo.exe" -w 64x36 --time 1 --frames 1 2>&1); rc=$?
+# a kernel without 32-bit emulation (ia32_emulation=off) runs 32-bit wine through qemu-i386,
+# which deps-wine.sh registered: about 30 times slower, so one scene's check, and patience
+emulated=no
+if grep -qx enabled /proc/sys/fs/binfmt_misc/qemu-i386 2>/dev/null; then
+    emulated=yes
+    export QEMU_RESERVED_VA=0xffff0000 # the whole 32-bit space for wine's fixed mappings
+fi
+[ $emulated = yes ] && limit=600 || limit=60
+w32=$(timeout $limit wine "$rel/demo.exe" -w 64x36 --time 1 --frames 1 2>&1); rc=$?
 # can this kernel run 32-bit code at all? (some are built or booted without ia32 emulation)
 ia32=yes
 if [ -x /lib/ld-linux.so.2 ]; then
     /lib/ld-linux.so.2 --version >/dev/null 2>&1
     [ $? -eq 126 ] && ia32=no
 fi
-if [ "$rc" -eq 0 ]; then
+if [ "$rc" -eq 0 ] && [ $emulated = yes ]; then
+    ok "demo.exe runs under wine (32-bit, through qemu-i386)"
+    check_player wine "$rel/demo.exe" "wine via qemu-i386: demo.exe" 20 8 all
+elif [ "$rc" -eq 0 ]; then
     ok "demo.exe runs under wine (32-bit)"
     check_player wine "$rel/demo.exe" "wine: demo.exe"
 elif [ "$ia32" = no ] && grep -q 'Exec format error' <<<"$w32"; then
