@@ -29,6 +29,8 @@ static void code_size(const char *src, const char *flags, const char *part)
              /* the release's flags (player/player.mk WIN_CFLAGS) */
              "i686-w64-mingw32-gcc -std=c11 -Os -msse2 -mfpmath=sse -mpreferred-stack-boundary=2 -mtune=pentium4 "
              "-fno-expensive-optimizations -fno-asynchronous-unwind-tables -fno-unwind-tables "
+             /* and the synth's own (SYNTH_WIN_CFLAGS) */
+             "-fno-tree-loop-optimize -fno-tree-loop-im -fno-thread-jumps -fno-move-loop-invariants -fno-early-inlining "
              "-fno-stack-protector -fno-ident -mno-stack-arg-probe -fomit-frame-pointer -fno-math-errno "
              "-ffunction-sections -Iengine %s -c %s -o /tmp/bench_synth_size.o 2>&1 && "
              "i686-w64-mingw32-size -A /tmp/bench_synth_size.o",
