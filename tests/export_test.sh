@@ -44,10 +44,10 @@ else
     fi
 fi
 # a smaller budget, as for a compo's size class: over it the export fails and keeps the file
-out2=$("$hl" export --out "$rel" --budget 40k 2>&1); rc2=$?
-[ "$rc2" -eq 1 ] && grep -q 'over the 40 KiB budget' <<<"$out2" && [ -f "$rel/demo.exe" ] &&
-    ok "over a --budget of 40k: exit 1, said, demo.exe kept" ||
-    bad "over a --budget of 40k: exit 1, said, demo.exe kept (exit $rc2)" "$(tail -5 <<<"$out2")"
+out2=$("$hl" export --out "$rel" --budget 16k 2>&1); rc2=$?
+[ "$rc2" -eq 1 ] && grep -q 'over the 16 KiB budget' <<<"$out2" && [ -f "$rel/demo.exe" ] &&
+    ok "over a --budget of 16k (a size class below the release): exit 1, said, demo.exe kept" ||
+    bad "over a --budget of 16k (a size class below the release): exit 1, said, demo.exe kept (exit $rc2)" "$(tail -5 <<<"$out2")"
 grep -q 'the minified shaders draw the originals' <<<"$out" && ok "minified shaders checked against the originals" ||
     bad "minified shaders checked against the originals" "$out"
 
@@ -190,7 +190,7 @@ PY
 }
 
 # a kernel without 32-bit emulation (ia32_emulation=off) runs 32-bit wine through qemu-i386,
-# which deps-wine.sh registered: about 30 times slower, so one scene's check, and patience
+# which deps-wine.sh registered: about 30 times slower (a start takes minutes), so patience
 emulated=no
 if grep -qx enabled /proc/sys/fs/binfmt_misc/qemu-i386 2>/dev/null; then
     emulated=yes
@@ -206,7 +206,7 @@ if [ -x /lib/ld-linux.so.2 ]; then
 fi
 if [ "$rc" -eq 0 ] && [ $emulated = yes ]; then
     ok "demo.exe runs under wine (32-bit, through qemu-i386)"
-    check_player wine "$rel/demo.exe" "wine via qemu-i386: demo.exe" 20 8 all
+    check_player wine "$rel/demo.exe" "wine via qemu-i386: demo.exe" "20 70 120 170" 8 all
 elif [ "$rc" -eq 0 ]; then
     ok "demo.exe runs under wine (32-bit)"
     check_player wine "$rel/demo.exe" "wine: demo.exe"
