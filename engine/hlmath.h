@@ -14,8 +14,8 @@ typedef struct vec4 { float x, y, z, w; } vec4;
 typedef struct mat4 { float m[16]; } mat4;
 
 /* scalar routines (hlmath.c): accurate to a few ulp, deterministic. On 32-bit x86 with SSE
- * math (the Win32 release) they take and return floats in SSE registers, not through the
- * stack and the x87 register the default convention uses: shorter calls. */
+ * math (the Win32 release) they take their float arguments in SSE registers rather than
+ * on the stack: shorter calls. (GCC still returns the result in the x87 register.) */
 #if defined(__i386__) && defined(__SSE2__)
 #define HL_FLOATCALL __attribute__((sseregparm))
 #else
