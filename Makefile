@@ -65,6 +65,9 @@ export: all
 
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)
+# the synth's code size is taken with the release's own code-generation flags
+$(BUILD)/bench/bench_synth.o: CFLAGS += -DSYNTH_RELEASE_FLAGS='"$(filter-out -MMD -MP -I% -D% -W%,$(WIN_CFLAGS)) $(SYNTH_WIN_CFLAGS)"'
+$(BUILD)/bench/bench_synth.o: player/player.mk
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS) -lcmocka

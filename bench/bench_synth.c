@@ -20,19 +20,20 @@ static double now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
+/* the release's code-generation flags, from player/player.mk (WIN_CFLAGS and the synth's own
+ * SYNTH_WIN_CFLAGS) through the Makefile */
+#ifndef SYNTH_RELEASE_FLAGS
+#error "SYNTH_RELEASE_FLAGS: build this through the Makefile"
+#endif
+
 /* size of .text and .rdata of one file compiled for the release (with `flags` added), and of
  * the part of it in the function `part` */
 static void code_size(const char *src, const char *flags, const char *part)
 {
-    char cmd[640];
+    char cmd[1024];
     snprintf(cmd, sizeof cmd,
-             /* the release's flags (player/player.mk WIN_CFLAGS) */
-             "i686-w64-mingw32-gcc -std=c11 -Os -msse2 -mfpmath=sse -mpreferred-stack-boundary=2 -mtune=pentium4 "
-             "-fno-expensive-optimizations -fno-asynchronous-unwind-tables -fno-unwind-tables "
-             /* and the synth's own (SYNTH_WIN_CFLAGS) */
-             "-fno-tree-loop-optimize -fno-tree-loop-im -fno-thread-jumps -fno-move-loop-invariants -fno-early-inlining "
-             "-fno-stack-protector -fno-ident -mno-stack-arg-probe -fomit-frame-pointer -fno-math-errno "
-             "-ffunction-sections -Iengine %s -c %s -o /tmp/bench_synth_size.o 2>&1 && "
+             "i686-w64-mingw32-gcc " SYNTH_RELEASE_FLAGS " "
+             "-Iengine %s -c %s -o /tmp/bench_synth_size.o 2>&1 && "
              "i686-w64-mingw32-size -A /tmp/bench_synth_size.o",
              flags, src);
     FILE *p = popen(cmd, "r");
