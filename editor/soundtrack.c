@@ -35,7 +35,7 @@ static uint8_t *levels_of(const float *samples, int frames, int *n)
 }
 
 /* renders the whole song, in one-second pieces so that *cancel (if given) can stop it, and
- * its level table; the synth state (about 1 MiB) lives on the heap */
+ * its level table; the synth state (about 2.6 MiB) lives on the heap */
 static float *render(const song *s, int *frames, uint8_t **levels, int *nlevels, const atomic_int *cancel)
 {
     synth *sy = malloc(sizeof *sy);

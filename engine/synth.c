@@ -119,11 +119,15 @@ void synth_init(synth *sy, const song *s)
             int start = pl->step + j / pat->count * pat->steps + n->step, k = sy->nevents;
             if (start >= s->bars * s->steps || k == SONG_MAX_EVENTS)
                 continue;
-            synth_event e = { step_block(s, start), step_block(s, start + n->len), pl->instr,
-                              (uint8_t)imin(imax(n->note + pl->transpose, 0), 127), n->vel };
-            for (sy->nevents++; k > 0 && sy->event[k - 1].block > e.block; k--) /* stable insertion */
+            int block = step_block(s, start);
+            for (sy->nevents++; k > 0 && sy->event[k - 1].block > block; k--) /* stable insertion */
                 sy->event[k] = sy->event[k - 1];
-            sy->event[k] = e;
+            synth_event *e = &sy->event[k];
+            e->block = block;
+            e->off = step_block(s, start + n->len);
+            e->instr = pl->instr;
+            e->note = (uint8_t)imin(imax(n->note + pl->transpose, 0), 127);
+            e->vel = n->vel;
         }
     }
 }
@@ -132,7 +136,7 @@ void synth_init(synth *sy, const song *s)
 
 /* Lane coefficients (a lane per voice channel): the filter's 8, the amplitude at the block's
  * start and its step per sample, and the gains into the left, right, delay and reverb buses. */
-enum { LK_A0 = 8, LK_DA, LK_L, LK_R, LK_DELAY, LK_REVERB, LK_COUNT };
+enum { LK_L = 8, LK_R, LK_DELAY, LK_REVERB, LK_A0, LK_DA, LK_COUNT };
 
 NOINLINE static void note_on(synth *sy, const synth_event *e)
 {
@@ -168,21 +172,16 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
     }
     /* u detuned copies of the main oscillator, then the second */
     float g = 1.0f / m_sqrt((float)u);
-    for (int k = 0; k <= u; k++) {
-        float x = 0.0f, gk = c[SP_LEVEL2], arg = (c[SP_SEMI2] + c[SP_FINE2] * 0.01f) * (1.0f / 12.0f);
-        int wave = (int)c[SP_WAVE2];
-        if (k < u) {
-            if (u > 1)
-                x = 2.0f * k / (u - 1) - 1.0f;
-            gk = g;
-            arg = x * c[SP_DETUNE] * (1.0f / 1200.0f);
-            wave = (int)c[SP_WAVE];
-        }
-        v->wave[k] = (uint8_t)wave;
-        v->ratio[k] = exp2_(arg);
-        v->gl[k] = gk * (1.0f - 0.8f * x * c[SP_SPREAD]);
-        v->gr[k] = gk * (1.0f + 0.8f * x * c[SP_SPREAD]);
+    for (int k = 0; k < u; k++) {
+        float x = u > 1 ? 2.0f * k / (u - 1) - 1.0f : 0.0f;
+        v->wave[k] = (uint8_t)c[SP_WAVE];
+        v->ratio[k] = exp2_(x * c[SP_DETUNE] * (1.0f / 1200.0f));
+        v->gl[k] = g * (1.0f - 0.8f * x * c[SP_SPREAD]);
+        v->gr[k] = g * (1.0f + 0.8f * x * c[SP_SPREAD]);
     }
+    v->wave[u] = (uint8_t)c[SP_WAVE2];
+    v->ratio[u] = exp2_((c[SP_SEMI2] + c[SP_FINE2] * 0.01f) * (1.0f / 12.0f));
+    v->gl[u] = v->gr[u] = c[SP_LEVEL2];
     v->nosc = (uint8_t)(u + !!v->wave[u]);
     v->stage[0] = v->stage[1] = 1;
     v->ev = *e;
@@ -282,12 +281,11 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
 
 /* A voice's block: envelopes, pitch and oscillators into its two lanes, and the lanes'
  * coefficients for lanes_block. */
-NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4])
+NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4], int vi)
 {
-    int vi = (int)(v - sy->voice);
     float time = sy->block * (SYNTH_BLOCK / (float)SYNTH_RATE);
     const float *c = sy->val[v->ev.instr];
-    float vel = v->ev.vel * (1.0f / 127.0f), m0 = v->env[1], k[LK_COUNT];
+    float vel = v->ev.vel * (1.0f / 127.0f), m0 = v->env[1], *k = sy->vk;
     k[LK_A0] = v->env[0] * vel;
     /* the envelopes, a block on; each: its attack step, decay factor, sustain, release factor */
     for (int j = 0; j < 2; j++) {
@@ -362,7 +360,6 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4])
          * acc[frame][lane & 3][bus] in the order lanes_block adds its vectors' elements: the same sums
          * without the lane buffers. Lanes it skips (silent voices) only ever add zeros there. */
         float *fs = v->fs[ch], s1 = fs[0], s2 = fs[1];
-        v4 bus = V4U(k + LK_L);
         for (int i = 0; i < SYNTH_BLOCK; i++) {
             float x = t[ch][i];
             if (drive > 0.0f)
@@ -371,7 +368,7 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4])
             float y = (k[5] * x + k[6] * (s1 + n1) + k[7] * (s2 + n2)) * (k[LK_A0] + (float)(i + 1) * k[LK_DA]);
             s1 = n1;
             s2 = n2;
-            V4(acc[i][(2 * vi + ch) & 3]) += y * bus;
+            V4(acc[i][(2 * vi + ch) & 3]) += y * V4(k + LK_L);
         }
         fs[0] = s1;
         fs[1] = s2;
@@ -469,9 +466,9 @@ static void render_block(synth *sy)
     for (int i = 0; i < SYNTH_VOICES; i++)
         if (sy->voice[i].stage[0]) {
 #if SYNTH_SMALL
-            voice_block(sy, &sy->voice[i], acc);
+            voice_block(sy, &sy->voice[i], acc, i);
 #else
-            voice_block(sy, &sy->voice[i], NULL);
+            voice_block(sy, &sy->voice[i], NULL, i);
 #endif
             lanes = 4 * (i >> 1) + 4; /* lanes 4g..4g+3 hold voices 2g and 2g+1 */
         }
@@ -481,15 +478,22 @@ static void render_block(synth *sy)
     lanes_block(sy, lanes, acc);
 #endif
 
-    /* the effects' settings: the delay in frames, the damping taps' a, the reverb lines' gains
-     * for the decay time (and 1/sqrt(8), which keeps Hadamard unitary) */
+    /* the effects' settings: the delay in frames, the reverb lines' gains for the decay time (and
+     * 1/sqrt(8), which keeps Hadamard unitary); each line's last input, kept in the synth by the
+     * release, four frames of it in the vector code */
     int dt = (int)clamp_(mc[SP_DELAY_TIME] * sy->frames_per_step, SYNTH_BLOCK, SYNTH_DELAY_LEN - SYNTH_BLOCK);
-    float g[SYNTH_REVERB_LINES], ad = 1.0f - 0.5f * mc[SP_DELAY_DAMP], ar = 1.0f - 0.5f * mc[SP_REVERB_DAMP];
-    fxv last[2 + SYNTH_REVERB_LINES]; /* each line's last inputs */
+    float g[SYNTH_REVERB_LINES];
+#if SYNTH_SMALL
+    float *last = sy->lp;
+#else
+    fxv last[2 + SYNTH_REVERB_LINES];
+#endif
     for (int k = 0; k < SYNTH_REVERB_LINES; k++)
         g[k] = m_exp(-6.9077553f * rev_len[k] / (m_max(mc[SP_REVERB_TIME], 0.01f) * SYNTH_RATE)) * 0.35355339f;
+#if !SYNTH_SMALL
     for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++)
         last[j] = FX_SPLAT(sy->lp[j]);
+#endif
     /* the lines are longer than a block, so what a block reads was written by earlier blocks */
     for (int i = 0; i < SYNTH_BLOCK; i += FX_N) {
         int at = b * SYNTH_BLOCK + i, back = (at - dt) & (SYNTH_DELAY_LEN - 1);
@@ -501,7 +505,7 @@ static void render_block(synth *sy)
         x[2] += 1e-20f;
         x[3] += 1e-20f;
         /* ping-pong delay: the send enters on the left, each repeat crosses over, darker */
-        fxv dl = FX_AT(sy->delay[0] + back), dr = FX_AT(sy->delay[1] + back);
+        fxv dl = FX_AT(sy->ring[0] + back), dr = FX_AT(sy->ring[1] + back);
         x[0] += dl;
         x[1] += dr;
         y[0] = x[2] + mc[SP_FEEDBACK] * dr;
@@ -509,7 +513,7 @@ static void render_block(synth *sy)
         /* reverb: an 8-line feedback delay network, Hadamard mixing, a gain per line for the
          * decay time and a two-tap lowpass for the damping */
         for (int k = 0; k < SYNTH_REVERB_LINES; k++) {
-            fxv z = FX_AT(sy->rev[k] + ((at - rev_len[k]) & (SYNTH_REVERB_SIZE - 1)));
+            fxv z = FX_AT(sy->ring[2 + k] + ((at - rev_len[k]) & (SYNTH_DELAY_LEN - 1)));
             y[2 + k] = g[k] * z;
             x[k & 1] += 0.2f * z; /* wet energy about the dry's at send 1 */
         }
@@ -522,14 +526,14 @@ static void render_block(synth *sy)
                 }
         /* into the lines through a two-tap lowpass a x[i] + (1 - a) x[i-1] */
         for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++) {
-            int size = j < 2 ? SYNTH_DELAY_LEN : SYNTH_REVERB_SIZE, w = at & (size - 1);
-            float *ring = j < 2 ? sy->delay[j] : sy->rev[j - 2], d = j < 2 ? ad : ar;
+            int w = at & (SYNTH_DELAY_LEN - 1);
+            float *ring = sy->ring[j], d = 1.0f - 0.5f * mc[j < 2 ? SP_DELAY_DAMP : SP_REVERB_DAMP];
             if (j >= 2)
                 y[j] = j & 2 ? y[j] + x[3] : y[j] - x[3];
             fxv out = d * y[j] + (1.0f - d) * FX_PREV(last[j], y[j]);
             FX_AT(ring + w) = out;
             if (FX_N > 1 && !w) /* the mirror */
-                FX_AT(ring + size) = out;
+                FX_AT(ring + SYNTH_DELAY_LEN) = out;
             last[j] = y[j];
         }
         /* master gain and a peak limiter: instant attack, so no sample passes the threshold, and a
@@ -541,8 +545,10 @@ static void render_block(synth *sy)
             sy->buf[2 * (i + f) + 1] = r * m_min(1.0f, 0.9f / sy->lim_env);
         }
     }
+#if !SYNTH_SMALL
     for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++)
         sy->lp[j] = FX_LANE(last[j], FX_N - 1);
+#endif
 }
 
 void synth_render(synth *sy, float *out, int frames)

@@ -15,9 +15,8 @@
 #define SYNTH_BLOCK 64          /* frames; notes start and modulation updates on block edges */
 #define SYNTH_VOICES 32
 #define SYNTH_OSC 5             /* oscillators per voice: up to 4 unison copies and the second one */
-#define SYNTH_DELAY_LEN 65536   /* frames of delay line, a power of two (1.49 s) */
+#define SYNTH_DELAY_LEN 65536   /* frames of each delay and reverb line, a power of two (1.49 s) */
 #define SYNTH_REVERB_LINES 8
-#define SYNTH_REVERB_SIZE 4096  /* floats of each reverb line, a power of two */
 
 typedef struct synth_event {
     int32_t block, off;         /* block of the note's start and of its release */
@@ -34,7 +33,7 @@ typedef struct synth_voice {
     float fs[2][2];             /* filter states by channel, in the release (else in synth.fs) */
 } synth_voice;
 
-/* The whole state: about 770 KiB, 16-byte aligned, so the host keeps it on the heap or in .bss. */
+/* The whole state: about 2.6 MiB, 16-byte aligned, so the host keeps it on the heap or in .bss. */
 typedef struct synth {
     const song *song;
     int32_t frame;              /* the next frame synth_render writes */
@@ -42,6 +41,7 @@ typedef struct synth {
     int32_t nevents, next;
     uint32_t age;
     float frames_per_step, lim_env;
+    float vk[14] __attribute__((aligned(16)));  /* a voice's coefficients for a block (synth.c) */
     float lp[2 + SYNTH_REVERB_LINES];   /* last inputs of the damping taps: delay, then reverb lines */
     float val[SONG_MAX_INSTR + 1][SP_COUNT];        /* parameters now: units, times as per-block rates */
     float buf[SYNTH_BLOCK * 2];                      /* the current block's output */
@@ -59,8 +59,9 @@ typedef struct synth {
     };
     synth_voice voice[SYNTH_VOICES];
     synth_event event[SONG_MAX_EVENTS];
-    float delay[2][SYNTH_DELAY_LEN + 4];    /* rings, their first four frames mirrored at the end */
-    float rev[SYNTH_REVERB_LINES][SYNTH_REVERB_SIZE + 4];
+    /* rings of the delay (left, right) and the reverb's lines, one size for all (the shortest
+     * code), their first four frames mirrored at the end */
+    float ring[2 + SYNTH_REVERB_LINES][SYNTH_DELAY_LEN + 4];
 } synth;
 
 /* Prepares to play s from frame 0. s is borrowed: it must stay unchanged while in use. */

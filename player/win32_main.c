@@ -150,8 +150,9 @@ void entry(void)
     /* the whole song at start-up (a few seconds: the bar shows how far), 16-bit as the
      * editor writes it */
     song *sg = calloc(1, sizeof *sg);
-    synth *sy = calloc(1, sizeof *sy);
-    if (!sg || !sy || song_from_binary(sg, frozen.song, (size_t)frozen.song_size))
+    char *mem = calloc(1, sizeof(synth) + 15); /* HeapAlloc promises 8-byte alignment, the synth needs 16 */
+    synth *sy = (synth *)(((uintptr_t)mem + 15) & ~(uintptr_t)15);
+    if (!sg || !mem || song_from_binary(sg, frozen.song, (size_t)frozen.song_size))
         die("Out of memory.");
     int n = synth_length(sg);
     int16_t *pcm = malloc((size_t)n * 4 + 4);
@@ -167,7 +168,7 @@ void entry(void)
         for (int i = 0; i < 2 * k; i++)
             pcm[2 * done + i] = wav_sample(buf[i]);
     }
-    free(sy);
+    free(mem);
     progress(dc, w, h, 1.0f);
 
     demo *dm = demo_open(&(demo_desc){ .width = w, .height = h });
