@@ -14,10 +14,11 @@ typedef struct vec4 { float x, y, z, w; } vec4;
 typedef struct mat4 { float m[16]; } mat4;
 
 /* scalar routines (hlmath.c): accurate to a few ulp, deterministic. On 32-bit x86 with SSE
- * math (the Win32 release) they take their float arguments in SSE registers rather than
- * on the stack: shorter calls. (GCC still returns the result in the x87 register.) */
+ * math (the Win32 release) they take their float arguments and return their result in SSE
+ * registers rather than on the stack and in the x87 register: shorter calls. (sseregparm
+ * alone moves only the arguments on Win32; with sysv_abi GCC returns in xmm0 too.) */
 #if defined(__i386__) && defined(__SSE2__)
-#define HL_FLOATCALL __attribute__((sseregparm))
+#define HL_FLOATCALL __attribute__((sysv_abi, sseregparm))
 #else
 #define HL_FLOATCALL
 #endif

@@ -70,7 +70,7 @@ static const uint8_t param_map[SP_COUNT] PACKED = {
     [SP_REVERB_DAMP] = 1, [SP_MASTER_GAIN] = 12,
 };
 
-float synth_param_value(int param, float byte)
+SYNTH_CALL float synth_param_value(int param, float byte)
 {
     int k = param_map[param];
     if (k < MAP_EXP)
@@ -91,19 +91,20 @@ static float derive(int p, float byte)
 
 /* ---- time: steps to frames in whole numbers, exactly rounded ---- */
 
-int synth_step_frame(const song *s, int step)
+SYNTH_CALL int synth_step_frame(const song *s, int step)
 {
     int num = 60 * s->beats * SYNTH_RATE, den = s->tempo * s->steps;
     return num / den * step + ((num % den) * step + den / 2) / den;
 }
 
-int synth_length(const song *s) { return synth_step_frame(s, s->bars * s->steps); }
+SYNTH_CALL int synth_length(const song *s)
+{ return synth_step_frame(s, s->bars * s->steps); }
 
 static int step_block(const song *s, int step) { return (synth_step_frame(s, step) + SYNTH_BLOCK / 2) / SYNTH_BLOCK; }
 
 /* ---- init: the arrangement played out into one list of notes, sorted by start ---- */
 
-void synth_init(synth *sy, const song *s)
+SYNTH_CALL void synth_init(synth *sy, const song *s)
 {
     memset(sy, 0, sizeof *sy);
     sy->song = s;
@@ -194,7 +195,7 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
  * four-way branches cost about 600 bytes). */
 static float frac1(float q) { return q - (float)(int32_t)q; } /* q >= 0 */
 
-static float saw1(float q, float dp, float idt)
+HL_FLOATCALL static float saw1(float q, float dp, float idt)
 {
     float y = q + q - 1.0f, t1 = q * idt, t2 = (q - 1.0f) * idt;
     if (q < dp)
@@ -551,7 +552,7 @@ static void render_block(synth *sy)
 #endif
 }
 
-void synth_render(synth *sy, float *out, int frames)
+SYNTH_CALL void synth_render(synth *sy, float *out, int frames)
 {
     int len = synth_length(sy->song);
     for (int n; frames > 0; out += 2 * n, frames -= n, sy->frame += n) {
@@ -568,7 +569,7 @@ void synth_render(synth *sy, float *out, int frames)
     }
 }
 
-void synth_seek(synth *sy, int frame)
+SYNTH_CALL void synth_seek(synth *sy, int frame)
 {
     if (frame < sy->frame)
         synth_init(sy, sy->song);

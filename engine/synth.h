@@ -11,6 +11,14 @@
 #include <stdint.h>
 #include "song.h"
 
+/* On 32-bit x86 with SSE math (the Win32 release) the entry points take their arguments in
+ * registers, as GCC passes them to a file's own static functions: shorter calls. */
+#if defined(__i386__) && defined(__SSE2__)
+#define SYNTH_CALL __attribute__((sysv_abi, regparm(3), sseregparm))
+#else
+#define SYNTH_CALL
+#endif
+
 #define SYNTH_RATE 44100
 #define SYNTH_BLOCK 64          /* frames; notes start and modulation updates on block edges */
 #define SYNTH_VOICES 32
@@ -65,26 +73,26 @@ typedef struct synth {
 } synth;
 
 /* Prepares to play s from frame 0. s is borrowed: it must stay unchanged while in use. */
-void synth_init(synth *sy, const song *s);
+SYNTH_CALL void synth_init(synth *sy, const song *s);
 
 /* Writes the next `frames` stereo frames (2 * frames floats) and advances. Past the song's
  * end it writes silence. */
-void synth_render(synth *sy, float *stereo, int frames);
+SYNTH_CALL void synth_render(synth *sy, float *stereo, int frames);
 
 /* Moves to `frame`, exactly: what follows is what playing up to it would give. Forward it
  * renders the frames in between; backward it starts over from 0. Both cost time in
  * proportion to the distance (about 1/200 of it in real time): hosts that scrub render the
  * whole song once into a buffer and read ranges from it. */
-void synth_seek(synth *sy, int frame);
+SYNTH_CALL void synth_seek(synth *sy, int frame);
 
 /* Song length in frames (bars * beats * 60 / tempo seconds). */
-int synth_length(const song *s);
+SYNTH_CALL int synth_length(const song *s);
 
 /* Frame at which a grid step starts (steps from the song's start). */
-int synth_step_frame(const song *s, int step);
+SYNTH_CALL int synth_step_frame(const song *s, int step);
 
 /* A parameter byte (fractional while automation moves it) in its unit: Hz, seconds,
  * linear gain for dB parameters, and plain numbers otherwise. */
-float synth_param_value(int param, float byte);
+SYNTH_CALL float synth_param_value(int param, float byte);
 
 #endif
