@@ -36,7 +36,7 @@ NOINLINE HL_FLOATCALL static float exp2_(float x) { return m_exp(x * 0.69314718f
 static float clamp_(float x, float lo, float hi) { return m_min(m_max(x, lo), hi); }
 static int imin(int a, int b) { return a < b ? a : b; }
 static int imax(int a, int b) { return a > b ? a : b; }
-/* andps: unlike m_abs, 0 for -0, which changes nothing where it is used */
+/* andps: unlike m_abs, 0 for -0, which changes nothing where it is used (and needs no branch) */
 static float abs1(float x) { return __builtin_fabsf(x); }
 
 /* ---- parameter units ---- */
@@ -214,10 +214,10 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
         if (w == SYNTH_WAVE_SQUARE)
             y -= saw1(frac1(q + pw), dp, idt);
         else if (w == SYNTH_WAVE_TRIANGLE)
-            y = 1.0f - 2.0f * m_abs(x);
+            y = 1.0f - 2.0f * abs1(x);
         else if (w == SYNTH_WAVE_SINE) {
-            y = 4.0f * x * (1.0f - m_abs(x));
-            y *= 0.775f + 0.225f * m_abs(y);
+            y = 4.0f * x * (1.0f - abs1(x));
+            y *= 0.775f + 0.225f * abs1(y);
         } else if (w != SYNTH_WAVE_SAW) { /* noise, as in the vector code also for waves out of range */
             uint32_t n = v->noise;
             n ^= n << 13;
@@ -282,7 +282,7 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
 
 /* A voice's block: envelopes, pitch and oscillators into its two lanes, and the lanes'
  * coefficients for lanes_block. */
-NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4], int vi)
+NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
 {
     float time = sy->block * (SYNTH_BLOCK / (float)SYNTH_RATE);
     const float *c = sy->val[v->ev.instr];
@@ -322,7 +322,6 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4], 
     for (int j = 0; j < v->nosc; j++)
         osc_block(v, j, m_min(inc * v->ratio[j], 0.45f), clamp_(c[SP_PW], 0.02f, 0.98f), t);
 #if !SYNTH_SMALL
-    (void)acc;
     for (int i = 0; i < 2 * SYNTH_BLOCK && drive > 0.0f; i += 4) { /* drive: soft saturation, before the filter */
         v4 q = V4(t[0] + i);
         V4(t[0] + i) = q * (1.0f + drive) / (1.0f + drive * abs4(q));
@@ -351,7 +350,7 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4], 
     k[7] = modes[mode][2];
     float pan = clamp_(c[SP_PAN], -1.0f, 1.0f);
     for (int ch = 0; ch < 2; ch++) {
-        float gain = v->stage[0] ? c[SP_GAIN] * m_min(1.0f, 1.0f + (ch ? pan : -pan)) : 0.0f;
+        float gain = v->stage[0] ? c[SP_GAIN] * m_min(1.0f, ch ? 1.0f + pan : 1.0f - pan) : 0.0f;
         k[LK_L + ch] = gain;
         k[LK_R - ch] = 0.0f;
         k[LK_DELAY] = gain * 0.5f * c[SP_DELAY];
@@ -362,14 +361,12 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, float (*acc)[4][4], 
          * without the lane buffers. Lanes it skips (silent voices) only ever add zeros there. */
         float *fs = v->fs[ch], s1 = fs[0], s2 = fs[1];
         for (int i = 0; i < SYNTH_BLOCK; i++) {
-            float x = t[ch][i];
-            if (drive > 0.0f)
-                x = x * (1.0f + drive) / (1.0f + drive * abs1(x));
+            float x = t[ch][i] * (1.0f + drive) / (1.0f + drive * abs1(t[ch][i])); /* x itself at drive 0 */
             float n1 = k[0] * s1 + k[1] * (s2 - x), n2 = k[2] * s1 + k[3] * s2 + k[4] * x;
             float y = (k[5] * x + k[6] * (s1 + n1) + k[7] * (s2 + n2)) * (k[LK_A0] + (float)(i + 1) * k[LK_DA]);
             s1 = n1;
             s2 = n2;
-            V4(acc[i][(2 * vi + ch) & 3]) += y * V4(k + LK_L);
+            V4(sy->acc[i][(2 * vi + ch) & 3]) += y * V4(k + LK_L);
         }
         fs[0] = s1;
         fs[1] = s2;
@@ -466,11 +463,7 @@ static void render_block(synth *sy)
     memset(acc, 0, sizeof sy->acc); /* as large in either order */
     for (int i = 0; i < SYNTH_VOICES; i++)
         if (sy->voice[i].stage[0]) {
-#if SYNTH_SMALL
-            voice_block(sy, &sy->voice[i], acc, i);
-#else
-            voice_block(sy, &sy->voice[i], NULL, i);
-#endif
+            voice_block(sy, &sy->voice[i], i);
             lanes = 4 * (i >> 1) + 4; /* lanes 4g..4g+3 hold voices 2g and 2g+1 */
         }
 #if SYNTH_SMALL
@@ -541,9 +534,10 @@ static void render_block(synth *sy)
          * release of about 150 ms */
         for (int f = 0; f < FX_N; f++) {
             float l = FX_LANE(x[0], f) * mc[SP_MASTER_GAIN], r = FX_LANE(x[1], f) * mc[SP_MASTER_GAIN];
-            sy->lim_env = m_max(m_max(abs1(l), abs1(r)), m_max(sy->lim_env * 0.99985f, 0.1f));
-            sy->buf[2 * (i + f)] = l * m_min(1.0f, 0.9f / sy->lim_env);
-            sy->buf[2 * (i + f) + 1] = r * m_min(1.0f, 0.9f / sy->lim_env);
+            float env = sy->lim_env = m_max(m_max(abs1(l), abs1(r)), m_max(sy->lim_env * 0.99985f, 0.1f));
+            float gain = m_min(1.0f, 0.9f / env);
+            sy->buf[2 * (i + f)] = l * gain;
+            sy->buf[2 * (i + f) + 1] = r * gain;
         }
     }
 #if !SYNTH_SMALL
