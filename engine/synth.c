@@ -144,9 +144,9 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
     const float *c = sy->val[e->instr];
     synth_voice *v = NULL, *own = NULL, *old = NULL;
     int count = 0;
-    for (synth_voice *w = sy->voice; w < sy->voice + SYNTH_VOICES; w++) {
+    for (synth_voice *w = sy->voice + SYNTH_VOICES; w-- > sy->voice;) { /* backwards: v, the first free */
         if (!w->stage[0]) {
-            v = v ? v : w;
+            v = w;
             continue;
         }
         if (w->ev.instr == e->instr && (count++, !own || w->age < own->age))
@@ -193,7 +193,7 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
 /* The release's oscillators: one sample at a time, the same operations in the same order as
  * the vector code below, so both builds give the same samples (the vector constants and the
  * four-way branches cost about 600 bytes). */
-static float frac1(float q) { return q - (float)(int32_t)q; } /* q >= 0 */
+NOINLINE HL_FLOATCALL static float frac1(float q) { return q - (float)(int32_t)q; } /* q >= 0 */
 
 HL_FLOATCALL static float saw1(float q, float dp, float idt)
 {
@@ -205,7 +205,7 @@ HL_FLOATCALL static float saw1(float q, float dp, float idt)
     return y;
 }
 
-NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float (*t)[SYNTH_BLOCK])
+NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float (*t)[2])
 {
     float idt = 1.0f / dp, p0 = v->phase[k];
     int w = v->wave[k];
@@ -226,8 +226,8 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
             v->noise = n;
             y = (float)(int32_t)n * (1.0f / 2147483648.0f);
         }
-        t[0][i] += y * v->gl[k];
-        t[1][i] += y * v->gr[k];
+        t[i][0] += y * v->gl[k];
+        t[i][1] += y * v->gr[k];
     }
     v->phase[k] = m_fract(p0 + SYNTH_BLOCK * dp);
 }
@@ -314,7 +314,7 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
                 exp2_((note + c[SP_ENVPITCH] * mod + lfo * c[SP_LFOPITCH] * 0.01f) * (1.0f / 12.0f));
     float drive = c[SP_DRIVE] * 8.0f;
 #if SYNTH_SMALL
-    float (*t)[SYNTH_BLOCK] = sy->osc;
+    float (*t)[2] = sy->osc;
     memset(t, 0, sizeof sy->osc);
 #else
     float t[2][SYNTH_BLOCK] ALIGN = { { 0 } };
@@ -361,7 +361,7 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
          * without the lane buffers. Lanes it skips (silent voices) only ever add zeros there. */
         float *fs = v->fs[ch], s1 = fs[0], s2 = fs[1];
         for (int i = 0; i < SYNTH_BLOCK; i++) {
-            float x = t[ch][i] * (1.0f + drive) / (1.0f + drive * abs1(t[ch][i])); /* x itself at drive 0 */
+            float x = t[i][ch] * (1.0f + drive) / (1.0f + drive * abs1(t[i][ch])); /* x itself at drive 0 */
             float n1 = k[0] * s1 + k[1] * (s2 - x), n2 = k[2] * s1 + k[3] * s2 + k[4] * x;
             float y = (k[5] * x + k[6] * (s1 + n1) + k[7] * (s2 + n2)) * (k[LK_A0] + (float)(i + 1) * k[LK_DA]);
             s1 = n1;
@@ -549,17 +549,13 @@ static void render_block(synth *sy)
 SYNTH_CALL void synth_render(synth *sy, float *out, int frames)
 {
     int len = synth_length(sy->song);
-    for (int n; frames > 0; out += 2 * n, frames -= n, sy->frame += n) {
-        int o = sy->frame % SYNTH_BLOCK;
-        n = imin(imin(SYNTH_BLOCK - o, frames), len - sy->frame);
-        if (n <= 0) { /* past the end */
-            memset(out, 0, sizeof(float) * 2 * (size_t)frames);
-            n = frames;
-            continue;
-        }
-        if (sy->block != sy->frame / SYNTH_BLOCK)
+    for (; frames > 0; frames--, out += 2, sy->frame++) {
+        unsigned f = (unsigned)sy->frame, o = 2 * (f % SYNTH_BLOCK); /* unsigned: shorter code */
+        int live = (int)f < len; /* past the end, silence */
+        if (live && sy->block != (int)(f / SYNTH_BLOCK))
             render_block(sy);
-        memcpy(out, sy->buf + 2 * o, sizeof(float) * 2 * (size_t)n);
+        out[0] = live ? sy->buf[o] : 0.0f;
+        out[1] = live ? sy->buf[o + 1] : 0.0f;
     }
 }
 

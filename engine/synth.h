@@ -62,7 +62,7 @@ typedef struct synth {
         };
         struct {
             float acc[SYNTH_BLOCK][4][4] __attribute__((aligned(16)));     /* the buses' sums (synth.c) */
-            float osc[2][SYNTH_BLOCK];              /* a voice's oscillators by channel */
+            float osc[SYNTH_BLOCK][2];              /* a voice's oscillators, stereo frames */
         };
     };
     synth_voice voice[SYNTH_VOICES];
