@@ -41,10 +41,11 @@ $(RELEASE)/obj/win32/%.o: %.c
 
 # its own memset and memcpy: keep gcc from turning their loops back into calls to themselves
 $(RELEASE)/obj/win32/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
-# the synth's loops without GCC's loop passes: measured 86 bytes smaller packed, 2% slower (only
-# here: over the whole player they pack larger)
-SYNTH_WIN_CFLAGS := -fno-tree-loop-optimize -fno-tree-loop-im -fno-thread-jumps -fno-move-loop-invariants \
-                    -fno-early-inlining
+# the synth without some of GCC's passes that move code out of loops or merge it (they lengthen
+# the lives of values, and i686 has eight SSE registers): measured, 120 bytes less code and 39
+# smaller packed than without them (only here: over the whole player they pack larger)
+SYNTH_WIN_CFLAGS := -fno-tree-loop-im -fno-move-loop-invariants -fno-tree-dominator-opts -fno-tree-fre \
+                    -fno-tree-tail-merge -fno-shrink-wrap
 $(RELEASE)/obj/win32/engine/synth.o: WIN_CFLAGS += $(SYNTH_WIN_CFLAGS)
 
 $(RELEASE)/frozen.win32.o: $(RELEASE)/frozen.c engine/frozen.h
