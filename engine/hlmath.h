@@ -16,7 +16,8 @@ typedef struct mat4 { float m[16]; } mat4;
 /* scalar routines (hlmath.c): accurate to a few ulp, deterministic. On 32-bit x86 with SSE
  * math (the Win32 release) they take their float arguments and return their result in SSE
  * registers rather than on the stack and in the x87 register: shorter calls. (sseregparm
- * alone moves only the arguments on Win32; with sysv_abi GCC returns in xmm0 too.) */
+ * alone moves only the arguments on Win32; with sysv_abi GCC returns in xmm0 too.) The
+ * engine's other often-called functions of floats (noise, parameters, splines) use it too. */
 #if defined(__i386__) && defined(__SSE2__)
 #define HL_FLOATCALL __attribute__((sysv_abi, sseregparm))
 #else

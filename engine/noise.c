@@ -35,7 +35,7 @@ static float dot_off(const float *g, float x, float y, float z)
     return g[0] * x + g[1] * y + g[2] * z;
 }
 
-float noise3_grad(vec3 p, vec3 *grad)
+HL_FLOATCALL float noise3_grad(vec3 p, vec3 *grad)
 {
     float fx = m_floor(p.x), fy = m_floor(p.y), fz = m_floor(p.z);
     /* int first, then uint: the bit pattern GLSL's uint(ivec) keeps for negatives */
@@ -92,12 +92,12 @@ float noise3_grad(vec3 p, vec3 *grad)
     return n * NOISE_SCALE;
 }
 
-float noise3(float x, float y, float z)
+HL_FLOATCALL float noise3(float x, float y, float z)
 {
     return noise3_grad(v3(x, y, z), NULL);
 }
 
-float noise_fbm3_grad(vec3 p, int octaves, float persistence, float lacunarity, vec3 *grad)
+HL_FLOATCALL float noise_fbm3_grad(vec3 p, int octaves, float persistence, float lacunarity, vec3 *grad)
 {
     if (lacunarity == 0.0f)
         lacunarity = NOISE_LACUNARITY;
@@ -118,12 +118,12 @@ float noise_fbm3_grad(vec3 p, int octaves, float persistence, float lacunarity, 
     return sum;
 }
 
-float noise_fbm3(vec3 p, int octaves, float persistence, float lacunarity)
+HL_FLOATCALL float noise_fbm3(vec3 p, int octaves, float persistence, float lacunarity)
 {
     return noise_fbm3_grad(p, octaves, persistence, lacunarity, NULL);
 }
 
-float noise_fbm3_bound(int octaves, float persistence)
+HL_FLOATCALL float noise_fbm3_bound(int octaves, float persistence)
 {
     float a = 0.0f, amp = 1.0f;
     for (int i = 0; i < octaves; i++) {

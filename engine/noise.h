@@ -25,19 +25,19 @@
 uint32_t noise_hash(uint32_t x);
 
 /* Valid for |x|, |y|, |z| < 2^23 (beyond, floats have no fraction left). */
-float noise3(float x, float y, float z);
+HL_FLOATCALL float noise3(float x, float y, float z);
 /* value as noise3; *grad (may be NULL) receives d noise / d p */
-float noise3_grad(vec3 p, vec3 *grad);
+HL_FLOATCALL float noise3_grad(vec3 p, vec3 *grad);
 
 /* Fractal sum: sum_{i < octaves} persistence^i * noise3(p * lacunarity^i + i * shift),
  * where shift is a fixed non-lattice offset (below) that keeps the octaves' lattice zeros
  * from lining up at the origin. Octave 0 is exactly noise3(p). The result lies in
  * [-A, A] with A = noise_fbm3_bound(octaves, persistence). octaves <= 0 gives 0.
  * lacunarity 0 means NOISE_LACUNARITY. */
-float noise_fbm3(vec3 p, int octaves, float persistence, float lacunarity);
-float noise_fbm3_grad(vec3 p, int octaves, float persistence, float lacunarity, vec3 *grad);
+HL_FLOATCALL float noise_fbm3(vec3 p, int octaves, float persistence, float lacunarity);
+HL_FLOATCALL float noise_fbm3_grad(vec3 p, int octaves, float persistence, float lacunarity, vec3 *grad);
 /* A = sum of |persistence|^i for i < octaves */
-float noise_fbm3_bound(int octaves, float persistence);
+HL_FLOATCALL float noise_fbm3_bound(int octaves, float persistence);
 
 /* the per-octave shift: octave i samples at p * freq + i * NOISE_OCTAVE_SHIFT */
 #define NOISE_OCTAVE_SHIFT_X 0.5317f

@@ -48,7 +48,7 @@ size_t param_float_pack(float v, uint8_t out[5])
     return n;
 }
 
-float param_float_unpack(const uint8_t **q)
+HL_FLOATCALL float param_float_unpack(const uint8_t **q)
 {
     uint32_t u = 0;
     for (int sh = 0;; sh += 7) {
@@ -134,7 +134,7 @@ void param_eval(const param *p, float t, float out[3])
         out[0] = round_half_up(out[0]);
 }
 
-float param_evalf(const param *p, float t)
+HL_FLOATCALL float param_evalf(const param *p, float t)
 {
     float v[3];
     param_eval(p, t, v);

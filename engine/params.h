@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "diag.h"
+#include "hlmath.h"
 
 #define PARAM_NAME_MAX 32 /* including the terminating NUL */
 
@@ -61,14 +62,14 @@ int param_components(param_type t); /* 3 for vec3 and color, 1 otherwise */
  * zigzag(m) << 3 | k, in 1 to 4 bytes; any other as 7 and its 4 bytes. The value read back
  * has the very bits packed. pack writes at most 5 bytes and returns how many. */
 size_t param_float_pack(float v, uint8_t out[5]);
-float param_float_unpack(const uint8_t **q);
+HL_FLOATCALL float param_float_unpack(const uint8_t **q);
 const char *param_type_name(param_type t);
 const char *interp_name(interp m);
 
 /* Value at scene time t: the constant, or the track (the first key's value before it, the
  * last's after it). Ints and bools come out rounded; out[1], out[2] are 0 for scalars. */
 void param_eval(const param *p, float t, float out[3]);
-float param_evalf(const param *p, float t);
+HL_FLOATCALL float param_evalf(const param *p, float t);
 
 /* Sets the constant, clamped to the range (and rounded for int and bool). */
 void param_set_value(param *p, const float v[3]);

@@ -94,7 +94,7 @@ int scene_param(scene_ctx *c, const char *name)
     return h;
 }
 
-float scene_f_at(const scene_ctx *c, int h, float t)
+HL_FLOATCALL float scene_f_at(const scene_ctx *c, int h, float t)
 {
     if (h < 0 || h >= c->params.count)
         return 0.0f;
@@ -103,7 +103,7 @@ float scene_f_at(const scene_ctx *c, int h, float t)
     return v[0];
 }
 
-float scene_f(const scene_ctx *c, int h) { return scene_f_at(c, h, c->t); }
+HL_FLOATCALL float scene_f(const scene_ctx *c, int h) { return scene_f_at(c, h, c->t); }
 
 vec3 scene_v3(const scene_ctx *c, int h)
 {
@@ -154,7 +154,7 @@ void scene_fullscreen(const scene_ctx *c)
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-float scene_hash(unsigned i, unsigned salt)
+HL_FLOATCALL float scene_hash(unsigned i, unsigned salt)
 {
     unsigned x = i * 0x9E3779B1u ^ (salt + 0x7F4A7C15u);
     x ^= x >> 16;

@@ -63,9 +63,9 @@ void scene_camera(scene_ctx *c, vec3 eye, vec3 target, vec3 up, float fovy_deg, 
 void scene_clip(scene_ctx *c, vec4 plane);        /* (0,0,0,0) disables */
 
 int scene_param(scene_ctx *c, const char *name);  /* handle, or -1 with an error naming the .ini */
-float scene_f(const scene_ctx *c, int h);         /* value at the frame's time */
+HL_FLOATCALL float scene_f(const scene_ctx *c, int h);         /* value at the frame's time */
 vec3 scene_v3(const scene_ctx *c, int h);
-float scene_f_at(const scene_ctx *c, int h, float t);
+HL_FLOATCALL float scene_f_at(const scene_ctx *c, int h, float t);
 
 /* uniforms by name, HL_NAME(u_color), on the program in use (silently ignored if the shader
  * lacks them); parameters by HL_NAME too */
@@ -80,6 +80,6 @@ GLint scene_uniform(GLuint id, const char *name);
 /* a triangle covering the screen (vertex shader uses gl_VertexID) */
 void scene_fullscreen(const scene_ctx *c);
 /* deterministic per-index random numbers in [0, 1) */
-float scene_hash(unsigned i, unsigned salt);
+HL_FLOATCALL float scene_hash(unsigned i, unsigned salt);
 
 #endif

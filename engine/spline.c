@@ -210,7 +210,7 @@ static float integrate(const spline *s, float a, float b)
     return sum * h;
 }
 
-float spline_arclen_init(spline_arclen *a, const spline *s, float *table, int count)
+HL_FLOATCALL float spline_arclen_init(spline_arclen *a, const spline *s, float *table, int count)
 {
     a->s = s;
     a->table = table;
@@ -242,7 +242,7 @@ static float length_in(const spline_arclen *a, float u, float segs)
     return a->table[k] + integrate(a->s, du * (float)k, u);
 }
 
-float spline_length_at_param(const spline_arclen *a, float u)
+HL_FLOATCALL float spline_length_at_param(const spline_arclen *a, float u)
 {
     int segs = spline_segments(a->s);
     if (a->count < 2 || segs == 0)
@@ -256,7 +256,7 @@ float spline_length_at_param(const spline_arclen *a, float u)
     return base + length_in(a, m_clamp(u, 0.0f, fs), fs);
 }
 
-float spline_param_at_length(const spline_arclen *a, float dist)
+HL_FLOATCALL float spline_param_at_length(const spline_arclen *a, float dist)
 {
     int segs = spline_segments(a->s);
     if (a->count < 2 || segs == 0 || a->total <= 0.0f)

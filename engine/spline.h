@@ -60,13 +60,13 @@ typedef struct spline_arclen {
 } spline_arclen;
 
 /* fills table, returns the total length */
-float spline_arclen_init(spline_arclen *a, const spline *s, float *table, int count);
+HL_FLOATCALL float spline_arclen_init(spline_arclen *a, const spline *s, float *table, int count);
 /* length from u = 0 to u; clamped to the ends for open curves, extended periodically
  * for closed ones (u = segs + x gives total + length(x)) */
-float spline_length_at_param(const spline_arclen *a, float u);
+HL_FLOATCALL float spline_length_at_param(const spline_arclen *a, float u);
 /* inverse: the u at distance dist along the curve, clamped or periodic as above;
  * Newton-refined to float precision of the length */
-float spline_param_at_length(const spline_arclen *a, float dist);
+HL_FLOATCALL float spline_param_at_length(const spline_arclen *a, float dist);
 
 /* Control points of a helix around +y (the demo's spiral): the open B-spline through
  * them starts on the +x axis at height 0 and winds by positive rotation about +y
