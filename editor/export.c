@@ -844,16 +844,102 @@ static int by_length(const void *a, const void *b)
     return (la < lb) - (la > lb);
 }
 
+/* With link-time optimization most of the player comes out of one object of the compiler's
+ * (/tmp/cc....ltrans0.ltrans.o). Its sections are named for their functions and variables
+ * (-ffunction-sections, -fdata-sections), and each object compiled for the link names its
+ * own in its section table (-ffat-lto-objects keeps them there): a section of the link goes to
+ * the object that has its name. Static names that several objects have come out numbered in
+ * the order of the link (each scene's draw: draw.lto_priv.0 is the first scene's, ...). */
+typedef struct sec_owner {
+    char name[64]; /* "build_geometry" of ".text$build_geometry.part.0" */
+    int obj;       /* index into export_sizes.obj */
+} sec_owner;
+
+/* the name in a section's name, and its .lto_priv number (0 if none) */
+static int sec_key(const char *sec, char *key, size_t cap)
+{
+    const char *d = strchr(sec, '$'), *priv;
+    snprintf(key, cap, "%.*s", d ? (int)strcspn(d + 1, ".") : 0, d ? d + 1 : "");
+    return d && (priv = strstr(d, ".lto_priv.")) ? atoi(priv + 10) : 0;
+}
+
+static int obj_index(export_sizes *s, const char *name)
+{
+    int i = 0;
+    while (i < s->nobj && strcmp(s->obj[i].name, name))
+        i++;
+    if (i == s->nobj) {
+        if (s->nobj == (int)(sizeof s->obj / sizeof s->obj[0]))
+            return -1;
+        snprintf(s->obj[s->nobj++].name, sizeof s->obj[0].name, "%s", name);
+    }
+    return i;
+}
+
+static uint32_t le(const uint8_t *p, int n)
+{
+    uint32_t v = 0;
+    while (n--)
+        v = v << 8 | p[n];
+    return v;
+}
+
+/* the names of a COFF object's sections, once each, into own[n..cap) for object index obj */
+static int coff_sections(const char *path, int obj, sec_owner *own, int n, int cap)
+{
+    size_t len = 0;
+    uint8_t *f = (uint8_t *)fsio_read(NULL, path, &len);
+    uint32_t nsec = f && len >= 20 ? le(f + 2, 2) : 0, strtab = nsec ? le(f + 8, 4) + 18 * le(f + 12, 4) : 0;
+    for (uint32_t i = 0, first = (uint32_t)n; i < nsec; i++) {
+        size_t h = 20 + le(f + 16, 2) + 40 * (size_t)i;
+        char name[256] = "", key[64];
+        if (h + 40 > len)
+            break;
+        if (f[h] == '/') { /* "/123": a long name at that offset in the string table */
+            size_t at = strtab + (size_t)strtoul((const char *)f + h + 1, NULL, 10);
+            if (at < len)
+                snprintf(name, sizeof name, "%.*s", (int)strnlen((const char *)f + at, len - at), f + at);
+        } else
+            snprintf(name, sizeof name, "%.8s", (const char *)f + h);
+        sec_key(name, key, sizeof key);
+        uint32_t k = first;
+        while (k < (uint32_t)n && strcmp(own[k].name, key))
+            k++;
+        if (key[0] && k == (uint32_t)n && n < cap) {
+            snprintf(own[n].name, sizeof own[n].name, "%s", key);
+            own[n++].obj = obj;
+        }
+    }
+    free(f);
+    return n;
+}
+
 /* the link map's input sections (demo.raw.map), by object: bytes and their packed cost */
 static void by_object(exporter *x, const pack_image *im, const float *cost, export_sizes *s)
 {
     char path[PATH_MAX + 16], line[PATH_MAX + 128], sec[256] = "";
+    enum { OWNERS = 4096 };
+    sec_owner *own = malloc(OWNERS * sizeof *own);
+    int nown = 0;
     snprintf(path, sizeof path, "%s/demo.raw.map", x->out);
     FILE *f = fopen(path, "r");
+    while (own && f && fgets(line, sizeof line, f)) { /* the objects compiled for the link: their sections' names */
+        char file[PATH_MAX], obj[PATH_MAX + 16];
+        const char *o;
+        if (sscanf(line, "LOAD %4095s", file) == 1 && (o = strstr(file, "/obj/win32/"))) {
+            snprintf(obj, sizeof obj, "%s%s", x->out, o);
+            snprintf(line, sizeof line, "%.*s", (int)(strlen(o + 11) - 2), o + 11);
+            int i = obj_index(s, line);
+            if (i >= 0)
+                nown = coff_sections(obj, i, own, nown, OWNERS);
+        }
+    }
+    if (f)
+        rewind(f);
     while (f && fgets(line, sizeof line, f)) {
         char a[256], file[PATH_MAX];
         unsigned long long addr, size;
-        int k;
+        int k; /* fields read from the line */
         if (sec[0] && sscanf(line, " 0x%llx 0x%llx %4095s", &addr, &size, file) == 3) /* the rest of a long one */
             snprintf(a, sizeof a, "%s", sec);
         else if ((k = sscanf(line, " %255s 0x%llx 0x%llx %4095s", a, &addr, &size, file)) == 1 && a[0] == '.') {
@@ -867,23 +953,26 @@ static void by_object(exporter *x, const pack_image *im, const float *cost, expo
         if ((strncmp(a, ".text", 5) && strncmp(a, ".rdata", 6) && strncmp(a, ".data", 5)) || !size ||
             addr < im->base + im->first || addr + size > im->base + im->first + im->size)
             continue;
-        /* build/release/obj/win32/engine/synth.o -> engine/synth; libgcc.a(...) -> libgcc */
-        char name[48];
+        /* build/release/obj/win32/engine/synth.o -> engine/synth; libgcc.a(...) -> libgcc; the
+         * link-time optimizer's object by section name, else "whole program" (its constant
+         * pool, and names two objects have) */
+        char name[48], key[64];
         const char *o = strstr(file, "/obj/win32/"), *lib = strrchr(file, '/');
-        if (o)
+        int i = -1;
+        if (strstr(file, ".ltrans")) {
+            int nth = sec_key(a, key, sizeof key);
+            for (int j = 0; key[0] && i < 0 && j < nown; j++)
+                if (!strcmp(own[j].name, key) && nth-- == 0)
+                    i = own[j].obj;
+            snprintf(name, sizeof name, "%s", i >= 0 ? s->obj[i].name : "whole program");
+        } else if (o)
             snprintf(name, sizeof name, "%.*s", (int)(strlen(o + 11) - 2), o + 11);
         else if (strstr(file, "frozen."))
             snprintf(name, sizeof name, "frozen data");
         else
             snprintf(name, sizeof name, "%.*s", (int)strcspn(lib ? lib + 1 : file, ".("), lib ? lib + 1 : file);
-        int i = 0;
-        while (i < s->nobj && strcmp(s->obj[i].name, name))
-            i++;
-        if (i == s->nobj) {
-            if (s->nobj == (int)(sizeof s->obj / sizeof s->obj[0]))
-                continue;
-            snprintf(s->obj[s->nobj++].name, sizeof s->obj[0].name, "%s", name);
-        }
+        if ((i = obj_index(s, name)) < 0)
+            continue;
         double bits = 0;
         for (size_t b = (size_t)(addr - im->base - im->first); b < (size_t)(addr + size - im->base - im->first); b++)
             bits += cost[b];
@@ -892,6 +981,12 @@ static void by_object(exporter *x, const pack_image *im, const float *cost, expo
     }
     if (f)
         fclose(f);
+    free(own);
+    int n = 0; /* objects the link kept nothing of (all inlined elsewhere) */
+    for (int i = 0; i < s->nobj; i++)
+        if (s->obj[i].linked)
+            s->obj[n++] = s->obj[i];
+    s->nobj = n;
 }
 
 /* What each part of demo.raw.exe cost packed, from the costs `hotloop pack` wrote beside

@@ -232,7 +232,7 @@ void demo_frame(demo *dm, float t)
 {
     if (dm->count == 0)
         return;
-    float local;
+    float local = 0.0f;
     int i = project_scene_at(&dm->proj, t, &local);
     scene_ctx *c = &dm->scenes[i];
     c->t = local;

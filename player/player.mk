@@ -34,25 +34,36 @@ WIN_LDFLAGS := -nostdlib -nostartfiles -Wl,-e,_entry -s -Wl,--gc-sections -Wl,--
                -Xlinker --stack -Xlinker 0x200000,0x200000
 WIN_LIBS    := -lopengl32 -lwinmm -lgdi32 -luser32 -lkernel32 -lgcc
 WIN_OBJ     := $(patsubst %.c,$(RELEASE)/obj/win32/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
+# the player is optimized whole at the link (one partition: one program, and the smallest):
+# functions of one file inline into another's, and the calls that remain, now local, pass
+# their arguments in registers. Measured: 2.2 KB smaller packed (docs/size.md). The objects
+# keep their own code too (fat), whose section names the export's size report reads to give
+# the link's code back to its files.
+WIN_LTO     := -flto -flto-partition=one -ffat-lto-objects
 
 $(RELEASE)/obj/win32/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(WIN_CC) $(WIN_CFLAGS) -c $< -o $@
+	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LTO) -c $< -o $@
 
 # its own memset and memcpy: keep gcc from turning their loops back into calls to themselves
+# (and out of the link-time optimization, which could do the same)
 $(RELEASE)/obj/win32/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
+$(RELEASE)/obj/win32/player/crt_win32.o: WIN_LTO :=
 # the synth without some of GCC's passes that move code out of loops or merge it (they lengthen
 # the lives of values, and i686 has eight SSE registers): measured, 120 bytes less code and 39
 # smaller packed than without them (only here: over the whole player they pack larger)
 SYNTH_WIN_CFLAGS := -fno-tree-loop-im -fno-move-loop-invariants -fno-tree-dominator-opts -fno-tree-fre \
                     -fno-tree-tail-merge -fno-shrink-wrap
 $(RELEASE)/obj/win32/engine/synth.o: WIN_CFLAGS += $(SYNTH_WIN_CFLAGS)
+# and on its own, not in the link-time optimization: 105 bytes smaller packed, and its code
+# is the code `make bench` measures
+$(RELEASE)/obj/win32/engine/synth.o: WIN_LTO :=
 
 $(RELEASE)/frozen.win32.o: $(RELEASE)/frozen.c engine/frozen.h
 	$(WIN_CC) $(WIN_CFLAGS) -c $< -o $@
 
 $(RELEASE)/demo.raw.exe: $(WIN_OBJ) $(RELEASE)/frozen.win32.o
-	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,--image-base,$(PACK_BASE_WIN32) -Wl,-Map,$(@:.exe=.map) \
+	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LTO) $(WIN_LDFLAGS) -Wl,--image-base,$(PACK_BASE_WIN32) -Wl,-Map,$(@:.exe=.map) \
 	    -o $@ $^ $(WIN_LIBS)
 
 # the packer's options (PACKFLAGS=--best searches for the player's own contexts: minutes);
@@ -108,15 +119,16 @@ WIN64_CFLAGS = $(filter-out -msse2 -mfpmath=sse -mpreferred-stack-boundary=2 -mt
 
 $(RELEASE)/obj/win64/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(WIN64_CC) $(WIN64_CFLAGS) -c $< -o $@
+	$(WIN64_CC) $(WIN64_CFLAGS) $(WIN_LTO) -c $< -o $@
 
 $(RELEASE)/obj/win64/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
+$(RELEASE)/obj/win64/player/crt_win32.o: WIN_LTO :=
 
 $(RELEASE)/frozen.win64.o: $(RELEASE)/frozen.c engine/frozen.h
 	$(WIN64_CC) $(WIN64_CFLAGS) -c $< -o $@
 
 $(RELEASE)/demo.raw64.exe: $(WIN64_OBJ) $(RELEASE)/frozen.win64.o
-	$(WIN64_CC) $(WIN64_CFLAGS) $(subst _entry,entry,$(WIN_LDFLAGS)) -Wl,--image-base,$(PACK_BASE_WIN64) \
+	$(WIN64_CC) $(WIN64_CFLAGS) $(WIN_LTO) $(subst _entry,entry,$(WIN_LDFLAGS)) -Wl,--image-base,$(PACK_BASE_WIN64) \
 	    -o $@ $^ $(WIN_LIBS)
 
 $(RELEASE)/packed.win64.c: $(RELEASE)/demo.raw64.exe engine/unpack.c engine/unpack.h $(RELEASE)/pack.flags $(PACKER)
