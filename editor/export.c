@@ -954,8 +954,8 @@ static void by_object(exporter *x, const pack_image *im, const float *cost, expo
             addr < im->base + im->first || addr + size > im->base + im->first + im->size)
             continue;
         /* build/release/obj/win32/engine/synth.o -> engine/synth; libgcc.a(...) -> libgcc; the
-         * link-time optimizer's object by section name, else "whole program" (its constant
-         * pool, and names two objects have) */
+         * link-time optimizer's object by section name, else "shared constants" (its pool of
+         * float and string constants, and the rare function no object names) */
         char name[48], key[64];
         const char *o = strstr(file, "/obj/win32/"), *lib = strrchr(file, '/');
         int i = -1;
@@ -964,7 +964,7 @@ static void by_object(exporter *x, const pack_image *im, const float *cost, expo
             for (int j = 0; key[0] && i < 0 && j < nown; j++)
                 if (!strcmp(own[j].name, key) && nth-- == 0)
                     i = own[j].obj;
-            snprintf(name, sizeof name, "%s", i >= 0 ? s->obj[i].name : "whole program");
+            snprintf(name, sizeof name, "%s", i >= 0 ? s->obj[i].name : "shared constants");
         } else if (o)
             snprintf(name, sizeof name, "%.*s", (int)(strlen(o + 11) - 2), o + 11);
         else if (strstr(file, "frozen."))

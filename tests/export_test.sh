@@ -31,6 +31,13 @@ grep -q '^\[6/6\]' <<<"$out" && grep -q 'code (.text)' <<<"$out" && grep -q '^  
     grep -q '^code and constants by object' <<<"$out" && grep -q '^  engine/synth ' <<<"$out" &&
     grep -qE '^  contexts +--masks 0,0x1,0x3,0x6,0x19,0xa2,0x2,0x5,0xc,0xc5 \(the defaults\)' <<<"$out" &&
     ok "progress per step and a size report" || bad "progress per step and a size report" "$out"
+# the link-time optimized code goes back to its files: every scene has its row, and what no file
+# names (the pooled constants) stays small
+scenes_kept=$(awk '/^  scenes\/(intro|displace|physics|spline) / && $3 > 1000' <<<"$out" | wc -l)
+shared=$(awk '/^  shared constants / { print $4 }' <<<"$out")
+[ "$scenes_kept" -eq 4 ] && [ "${shared:-0}" -lt 3000 ] &&
+    ok "the table by object gives the link's code to its files (4 scenes over 1 KB, shared constants ${shared:-0})" ||
+    bad "the table by object: $scenes_kept scenes over 1 KB, shared constants ${shared:-none}" "$out"
 size=$(stat -c %s "$rel/demo.exe")
 reported=$(sed -n 's/^demo.exe: \([0-9]*\) bytes.*/\1/p' <<<"$out")
 [ "$reported" = "$size" ] && ok "the report's total is the file's size ($size)" || bad "report total $reported, file $size"
