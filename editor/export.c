@@ -896,7 +896,9 @@ static int coff_sections(const char *path, int obj, sec_owner *own, int n, int c
         if (h + 40 > len)
             break;
         if (f[h] == '/') { /* "/123": a long name at that offset in the string table */
-            size_t at = strtab + (size_t)strtoul((const char *)f + h + 1, NULL, 10);
+            char digits[8];
+            snprintf(digits, sizeof digits, "%.7s", (const char *)f + h + 1);
+            size_t at = strtab + (size_t)strtoul(digits, NULL, 10);
             if (at < len)
                 snprintf(name, sizeof name, "%.*s", (int)strnlen((const char *)f + at, len - at), f + at);
         } else
