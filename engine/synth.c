@@ -97,8 +97,7 @@ SYNTH_CALL int synth_step_frame(const song *s, int step)
     return num / den * step + ((num % den) * step + den / 2) / den;
 }
 
-SYNTH_CALL int synth_length(const song *s)
-{ return synth_step_frame(s, s->bars * s->steps); }
+SYNTH_CALL int synth_length(const song *s) { return synth_step_frame(s, s->bars * s->steps); }
 
 static int step_block(const song *s, int step) { return (synth_step_frame(s, step) + SYNTH_BLOCK / 2) / SYNTH_BLOCK; }
 
