@@ -54,7 +54,7 @@ typedef enum song_param {
     SP_LFORATE,     /* Hz, 0.02..20 */
     SP_LFOPITCH,    /* vibrato depth in cents, 0..100 */
     SP_LFOCUT,      /* cutoff wobble in octaves, 0..4 */
-    SP_DRIVE,       /* soft saturation after the filter, 0..1 */
+    SP_DRIVE,       /* soft saturation before the filter, 0..1 */
     SP_GAIN,        /* dB, -60..+16 (byte 0 is silence) */
     SP_PAN,         /* -1 (left) .. 1 (right) */
     SP_DELAY,       /* send to the delay bus, 0..1 */
