@@ -845,11 +845,11 @@ static int by_length(const void *a, const void *b)
 }
 
 /* With link-time optimization most of the player comes out of one object of the compiler's
- * (/tmp/cc....ltrans0.ltrans.o). Its sections are named for their functions and variables
- * (-ffunction-sections, -fdata-sections), and each object compiled for the link names its
- * own in its section table (-ffat-lto-objects keeps them there): a section of the link goes to
- * the object that has its name. Static names that several objects have come out numbered in
- * the order of the link (each scene's draw: draw.lto_priv.0 is the first scene's, ...). */
+ * (/tmp/cc....ltrans0.ltrans.o). Its sections are named for their functions (-ffunction-sections;
+ * some variables get named sections too), and each object compiled for the link names its own in
+ * its section table (-ffat-lto-objects keeps them there): a section of the link goes to the
+ * object that has its name. Static names that several objects have come out numbered in the
+ * order of the link (each scene's draw: draw.lto_priv.0 is the first scene's, ...). */
 typedef struct sec_owner {
     char name[64]; /* "build_geometry" of ".text$build_geometry.part.0" */
     int obj;       /* index into export_sizes.obj */
@@ -876,22 +876,15 @@ static int obj_index(export_sizes *s, const char *name)
     return i;
 }
 
-static uint32_t le(const uint8_t *p, int n)
-{
-    uint32_t v = 0;
-    while (n--)
-        v = v << 8 | p[n];
-    return v;
-}
-
 /* the names of a COFF object's sections, once each, into own[n..cap) for object index obj */
 static int coff_sections(const char *path, int obj, sec_owner *own, int n, int cap)
 {
     size_t len = 0;
     uint8_t *f = (uint8_t *)fsio_read(NULL, path, &len);
-    uint32_t nsec = f && len >= 20 ? le(f + 2, 2) : 0, strtab = nsec ? le(f + 8, 4) + 18 * le(f + 12, 4) : 0;
+    uint32_t nsec = f && len >= 20 ? pack_le(f + 2, 2) : 0; /* the COFF header, then the section table */
+    uint32_t strtab = nsec ? pack_le(f + 8, 4) + 18 * pack_le(f + 12, 4) : 0; /* after the symbols */
     for (uint32_t i = 0, first = (uint32_t)n; i < nsec; i++) {
-        size_t h = 20 + le(f + 16, 2) + 40 * (size_t)i;
+        size_t h = 20 + pack_le(f + 16, 2) + 40 * (size_t)i;
         char name[256] = "", key[64];
         if (h + 40 > len)
             break;

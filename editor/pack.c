@@ -137,7 +137,7 @@ long pack_search(const uint8_t *in, size_t n, uint8_t *masks, int rounds, pack_p
 
 /* ---- the linked player ---- */
 
-static uint32_t rd(const uint8_t *p, int n)
+uint32_t pack_le(const uint8_t *p, int n)
 {
     uint32_t v = 0;
     while (n--)
@@ -151,15 +151,15 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
 #define FAIL(...) return snprintf(err, errn, __VA_ARGS__), -1
     if (len < 0x40 || f[0] != 'M' || f[1] != 'Z')
         FAIL("not an executable (no MZ header)");
-    size_t pe = rd(f + 0x3c, 4);
+    size_t pe = pack_le(f + 0x3c, 4);
     if (pe > len - 24 || memcmp(f + pe, "PE\0\0", 4))
         FAIL("not a PE file");
-    unsigned nsec = rd(f + pe + 6, 2), optsz = rd(f + pe + 20, 2);
+    unsigned nsec = pack_le(f + pe + 6, 2), optsz = pack_le(f + pe + 20, 2);
     const uint8_t *opt = f + pe + 24;
     size_t sec = pe + 24 + optsz;
     if (sec + 40 * (size_t)nsec > len || optsz < 2)
         FAIL("truncated PE headers");
-    unsigned magic = rd(opt, 2);
+    unsigned magic = pack_le(opt, 2);
     if (magic != 0x10b && magic != 0x20b)
         FAIL("unknown optional header 0x%x", magic);
     im->pe64 = magic == 0x20b;
@@ -167,18 +167,18 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
     if (optsz < dir0)
         FAIL("truncated PE headers");
     const uint8_t *dirs = opt + dir0;
-    unsigned ndirs = rd(opt + dir0 - 4, 4);
+    unsigned ndirs = pack_le(opt + dir0 - 4, 4);
     if (ndirs > 16 || dir0 + 8 * (size_t)ndirs > optsz)
         FAIL("truncated data directories");
-    im->entry = rd(opt + 16, 4);
-    im->base = im->pe64 ? (uint64_t)rd(opt + 24, 4) | (uint64_t)rd(opt + 28, 4) << 32 : rd(opt + 28, 4);
-    uint32_t image_size = rd(opt + 56, 4);
-    im->imports = ndirs > 1 ? rd(dirs + 8, 4) : 0;
-    if (ndirs > 5 && rd(dirs + 5 * 8 + 4, 4))
+    im->entry = pack_le(opt + 16, 4);
+    im->base = im->pe64 ? (uint64_t)pack_le(opt + 24, 4) | (uint64_t)pack_le(opt + 28, 4) << 32 : pack_le(opt + 28, 4);
+    uint32_t image_size = pack_le(opt + 56, 4);
+    im->imports = ndirs > 1 ? pack_le(dirs + 8, 4) : 0;
+    if (ndirs > 5 && pack_le(dirs + 5 * 8 + 4, 4))
         FAIL("the player has relocations: link it with --disable-reloc-section at a fixed base");
-    if (ndirs > 9 && rd(dirs + 9 * 8 + 4, 4))
+    if (ndirs > 9 && pack_le(dirs + 9 * 8 + 4, 4))
         FAIL("the player uses thread-local storage, which the stub does not set up");
-    if (ndirs > 13 && rd(dirs + 13 * 8 + 4, 4))
+    if (ndirs > 13 && pack_le(dirs + 13 * 8 + 4, 4))
         FAIL("the player has delay-loaded imports, which the stub does not resolve");
     if (image_size > PACK_MAX_IMAGE)
         FAIL("an image of %u bytes: more than the packer takes (%d MiB)", image_size, PACK_MAX_IMAGE >> 20);
@@ -187,7 +187,7 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
     uint32_t first = UINT32_MAX, end = 0;
     for (unsigned i = 0; i < nsec; i++) {
         const uint8_t *s = f + sec + 40 * i;
-        uint32_t va = rd(s + 12, 4), vs = rd(s + 8, 4), raw = rd(s + 16, 4), at = rd(s + 20, 4);
+        uint32_t va = pack_le(s + 12, 4), vs = pack_le(s + 8, 4), raw = pack_le(s + 16, 4), at = pack_le(s + 20, 4);
         uint32_t data = raw < vs ? raw : vs;
         if ((size_t)at + data > len || va + (uint64_t)(vs > raw ? vs : raw) > image_size)
             FAIL("section %d lies outside the file or the image", i);
@@ -205,7 +205,7 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
         FAIL("out of memory");
     for (unsigned i = 0; i < nsec; i++) {
         const uint8_t *s = f + sec + 40 * i;
-        uint32_t va = rd(s + 12, 4), vs = rd(s + 8, 4), raw = rd(s + 16, 4), at = rd(s + 20, 4);
+        uint32_t va = pack_le(s + 12, 4), vs = pack_le(s + 8, 4), raw = pack_le(s + 16, 4), at = pack_le(s + 20, 4);
         memcpy(im->img + (va - first), f + at, raw < vs ? raw : vs);
     }
     /* the stub's memory comes zeroed: trailing zeros need not be stored */

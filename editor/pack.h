@@ -37,6 +37,9 @@ typedef struct pack_image {
 
 #define PACK_MAX_IMAGE (64 << 20)   /* bytes of image: a demo's player is a few hundred KiB */
 
+/* The n-byte (n <= 4) little-endian number at p, as PE and COFF files store them. */
+uint32_t pack_le(const uint8_t *p, int n);
+
 /* Reads a linked PE file into im. Errors (not a PE, relocations, TLS, ...) go to err. */
 int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t errn);
 

@@ -12,7 +12,8 @@
 #include "song.h"
 
 /* On 32-bit x86 with SSE math (the Win32 release) the entry points take their arguments in
- * registers, as GCC passes them to a file's own static functions: shorter calls. */
+ * registers, as GCC passes them to a file's own static functions, and return floats in xmm0
+ * (as HL_FLOATCALL, hlmath.h): shorter calls. */
 #if defined(__i386__) && defined(__SSE2__)
 #define SYNTH_CALL __attribute__((sysv_abi, regparm(3), sseregparm))
 #else
