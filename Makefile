@@ -65,9 +65,12 @@ export: all
 
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)
-# the synth's code size is taken with the release's own code-generation flags
-$(BUILD)/bench/bench_synth.o: CFLAGS += -DSYNTH_RELEASE_FLAGS='"$(filter-out -MMD -MP -I% -D% -W%,$(WIN_CFLAGS)) $(SYNTH_WIN_CFLAGS)"'
+# the synth's code size is taken as the release compiles it: its flags and HL_PLAYER
+$(BUILD)/bench/bench_synth.o: CFLAGS += -DSYNTH_RELEASE_FLAGS='"$(filter-out -MMD -MP -I% -D% -W%,$(WIN_CFLAGS)) -DHL_PLAYER $(SYNTH_WIN_CFLAGS)"'
 $(BUILD)/bench/bench_synth.o: player/player.mk
+
+# the synth as the release computes it: on the x87 (player/player.mk)
+$(BUILD)/tests/test_synth_x87.o: CFLAGS += -mfpmath=387 -fexcess-precision=fast
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS) -lcmocka

@@ -2,7 +2,8 @@
  * reader: everything the release needs to play music. Work happens in blocks of SYNTH_BLOCK
  * frames: envelopes, modulation and coefficients once a block, oscillators and filters once a
  * sample. Written small (the release counts bytes) and in four-sample vectors (speed); the
- * release's build (SYNTH_SMALL) runs the voices as scalar loops that give the same samples. */
+ * release's build (SYNTH_SMALL) runs the voices as scalar loops on the x87 that give the same
+ * samples, bit for bit (tests/test_synth_x87.c). */
 #include <string.h>
 #include "synth.h"
 #include "hlmath.h"
@@ -31,8 +32,63 @@ typedef float v4u __attribute__((vector_size(16), may_alias, aligned(4)));
 #endif
 #endif
 
-NOINLINE HL_FLOATCALL static float exp2_(float x) { return m_exp(x * 0.69314718f); }
-/* m_clamp as maxss and minss rather than branches: the same for numbers and bounds not zero */
+/* The synth's few transcendental functions. On x86 they are the x87's own instructions, a few
+ * bytes each, in every build, so every build computes the same; elsewhere hlmath's. The release
+ * does all the synth's float math on the x87 (SYNTH_X87: its code is shorter than SSE's) at
+ * single precision, which gives the same sums and products as SSE's floats; a build with SSE
+ * math runs each instruction sequence at that precision too. Results are rounded to float (a
+ * multiply by 1 at single precision; the store into an SSE register), so no build keeps more
+ * digits than another. */
+#if defined(__i386__) || defined(__x86_64__)
+#ifdef __SSE_MATH__
+#define SYNTH_X87 0
+#define X87(body) "fnstcw %[old]\n\tfldcw %[pc]\n\t" body "\n\tfldcw %[old]"
+#else
+#define SYNTH_X87 1
+#define X87(body) body
+#endif
+static const uint16_t x87_single = 0x007f; /* round to nearest, 24-bit significands, no traps */
+#define X87_ASM(body, x)                                                                          \
+    do {                                                                                          \
+        uint16_t old;                                                                             \
+        __asm__(X87(body) : "+t"(x), [old] "=m"(old) : [pc] "m"(x87_single));                    \
+    } while (0)
+/* 2^x as 2^round(x) * (1 + (2^f - 1)), f = x - round(x) in [-0.5, 0.5]: f2xm1 and fscale */
+NOINLINE static float exp2_(float x)
+{
+    X87_ASM("fld %%st\n\tfrndint\n\tfsubr %%st, %%st(1)\n\tfxch\n\t"
+            "f2xm1\n\tfld1\n\tfaddp\n\tfscale\n\tfstp %%st(1)", x);
+    return x;
+}
+static float sin_(float x) { X87_ASM("fsin\n\tfld1\n\tfmulp", x); return x; } /* |x| < 2^63 */
+static float tan_(float x) { X87_ASM("fptan\n\tfstp %%st\n\tfld1\n\tfmulp", x); return x; }
+#else
+#define SYNTH_X87 0
+NOINLINE static float exp2_(float x) { return m_exp(x * 0.69314718f); }
+#define sin_ m_sin
+#define tan_ m_tan
+#endif
+#if SYNTH_X87 /* the precision the x87 code needs, set where the synth starts computing */
+#define X87_SINGLE() __asm__ volatile("fldcw %0" : : "m"(x87_single))
+#else
+#define X87_SINGLE() ((void)0)
+#endif
+NOINLINE static float frac1(float q) { return q - (float)(int32_t)q; } /* q >= 0 */
+/* The editor's build remembers the last argument and result of each of a voice's calls of the
+ * x87's exp and tan, which are slow (about 20 ns): most blocks ask what the block before did.
+ * (The release computes them anyway: shorter.) */
+#if SYNTH_SMALL
+#define MEMO(m, f, x) f(x)
+#else
+static float memo(float *m, float (*f)(float), float x)
+{
+    if (x != m[0]) /* NaN at the start */
+        m[0] = x, m[1] = f(x);
+    return m[1];
+}
+#define MEMO(m, f, x) memo(m, f, x)
+#endif
+/* m_clamp as a max and a min rather than branches: the same for numbers and bounds not zero */
 static float clamp_(float x, float lo, float hi) { return m_min(m_max(x, lo), hi); }
 static int imin(int a, int b) { return a < b ? a : b; }
 static int imax(int a, int b) { return a > b ? a : b; }
@@ -41,7 +97,7 @@ static float abs1(float x) { return __builtin_fabsf(x); }
 
 /* ---- parameter units ---- */
 
-/* a + b x below MAP_EXP, a e^(b x) from it, and from MAP_EXP0 on 0 at byte 0: the kind follows
+/* a + b x below MAP_EXP, 2^(a + b x) from it, and from MAP_EXP0 on 0 at byte 0: the kind follows
  * from the index, which saves a byte (padded to four) per entry and a load. */
 enum { MAP_EXP = 9, MAP_EXP0 = 11 };
 static const struct { float a, b; } maps[] PACKED = {
@@ -54,39 +110,43 @@ static const struct { float a, b; } maps[] PACKED = {
     { 0.0f, 4.0f / 255.0f },             /* 6 LFO octaves */
     { -128.0f / 127.0f, 1.0f / 127.0f }, /* 7 pan */
     { 0.0f, 0.95f / 255.0f },            /* 8 feedback */
-    { 20.0f, 0.027089236f },             /* 9 Hz, 20..20000 */
-    { 0.02f, 0.027089236f },             /* 10 LFO Hz, 0.02..20 */
-    { 0.00096438838f, 0.036261183f },    /* 11 seconds, 1 ms..10 s */
-    { 0.001f, 0.034538776f },            /* 12 gain: byte 200 is 0 dB, 0.3 dB a byte */
+    { 4.3219281f, 0.039081507f },        /* 9 Hz, 20..20000 */
+    { -5.6438562f, 0.039081507f },       /* 10 LFO Hz, 0.02..20 */
+    { -10.018098f, 0.052313828f },       /* 11 seconds, 1 ms..10 s */
+    { -9.96578407f, 0.049828921f },      /* 12 gain: byte 200 is 0 dB (1 exactly), 0.3 dB a byte */
 };
 
+/* and the envelope times' kind: what a block adds in the attack, the factor of a block after */
+enum { RATE = 16, FACTOR = 32 };
 static const uint8_t param_map[SP_COUNT] PACKED = {
     [SP_DETUNE] = 3, [SP_SPREAD] = 1, [SP_PW] = 1, [SP_SEMI2] = 2, [SP_FINE2] = 4, [SP_LEVEL2] = 1,
-    [SP_TUNE] = 2, [SP_ATTACK] = 11, [SP_DECAY] = 11, [SP_SUSTAIN] = 1, [SP_RELEASE] = 11,
-    [SP_MATTACK] = 11, [SP_MDECAY] = 11, [SP_MSUSTAIN] = 1, [SP_MRELEASE] = 11, [SP_CUTOFF] = 9,
+    [SP_TUNE] = 2, [SP_ATTACK] = 11 | RATE, [SP_DECAY] = 11 | FACTOR, [SP_SUSTAIN] = 1,
+    [SP_RELEASE] = 11 | FACTOR, [SP_MATTACK] = 11 | RATE, [SP_MDECAY] = 11 | FACTOR, [SP_MSUSTAIN] = 1,
+    [SP_MRELEASE] = 11 | FACTOR, [SP_CUTOFF] = 9,
     [SP_RESO] = 1, [SP_ENVCUT] = 5, [SP_ENVPITCH] = 4, [SP_KEYTRACK] = 1, [SP_LFORATE] = 10,
     [SP_LFOPITCH] = 3, [SP_LFOCUT] = 6, [SP_DRIVE] = 1, [SP_GAIN] = 12, [SP_PAN] = 7,
     [SP_DELAY] = 1, [SP_REVERB] = 1, [SP_FEEDBACK] = 8, [SP_DELAY_DAMP] = 1, [SP_REVERB_TIME] = 11,
     [SP_REVERB_DAMP] = 1, [SP_MASTER_GAIN] = 12,
 };
 
-SYNTH_CALL float synth_param_value(int param, float byte)
+static float param_value(int param, float byte)
 {
-    int k = param_map[param];
+    int k = param_map[param] & 15;
+    float u = maps[k].a + maps[k].b * byte;
     if (k < MAP_EXP)
-        return maps[k].a + maps[k].b * byte;
-    return k >= MAP_EXP0 && byte < 0.5f ? 0.0f : maps[k].a * m_exp(maps[k].b * byte);
+        return u;
+    return k >= MAP_EXP0 && byte < 0.5f ? 0.0f : exp2_(u);
 }
 
 /* What the synth keeps of a parameter: its unit, except for envelope times, which become what
  * a block adds in the attack (x) or the factor of a block in decay and release (-40 dB in t). */
 static float derive(int p, float byte)
 {
-    float u = synth_param_value(p, byte), x = SYNTH_BLOCK / (u * SYNTH_RATE + 0.01f);
-    int k = (p - SP_ATTACK) & 3;
-    if (p < SP_ATTACK || p > SP_MRELEASE || k == 2)
+    float u = param_value(p, byte), x = SYNTH_BLOCK / (u * SYNTH_RATE + 0.01f);
+    int k = param_map[p];
+    if (k < RATE)
         return u;
-    return k ? m_exp(-4.6f * x) : x;
+    return k & FACTOR ? exp2_(-6.6363972f * x) : x;
 }
 
 /* ---- time: steps to frames in whole numbers, exactly rounded ---- */
@@ -99,16 +159,29 @@ SYNTH_CALL int synth_step_frame(const song *s, int step)
 
 SYNTH_CALL int synth_length(const song *s) { return synth_step_frame(s, s->bars * s->steps); }
 
-static int step_block(const song *s, int step) { return (synth_step_frame(s, step) + SYNTH_BLOCK / 2) / SYNTH_BLOCK; }
+/* the block a step starts in (frames are >= 0: unsigned, a shift) */
+static int step_block(const song *s, int step)
+{
+    return (int)((unsigned)(synth_step_frame(s, step) + SYNTH_BLOCK / 2) / SYNTH_BLOCK);
+}
 
 /* ---- init: the arrangement played out into one list of notes, sorted by start ---- */
 
 SYNTH_CALL void synth_init(synth *sy, const song *s)
 {
+    X87_SINGLE();
     memset(sy, 0, sizeof *sy);
+#if !SYNTH_SMALL
+    for (int i = 0; i < SYNTH_VOICES + SYNTH_REVERB_LINES; i++)
+        for (int j = 0; j < 3; j++)
+            sy->memo[i][j][0] = __builtin_nanf("");
+    for (int i = 0; i < SONG_MAX_AUTO; i++)
+        sy->amemo[i] = __builtin_nanf("");
+#endif
     sy->song = s;
     sy->block = -1;
-    sy->frames_per_step = (float)(60 * s->beats * SYNTH_RATE) / (float)(s->tempo * s->steps);
+    /* float operands that are exact, so that every build rounds the same */
+    sy->frames_per_step = 60.0f * SYNTH_RATE * s->beats / (float)(s->tempo * s->steps);
     for (int r = 0; r <= SONG_MASTER; r++)
         for (int p = 0; p < SP_COUNT; p++)
             sy->val[r][p] = derive(p, s->param[r][p]);
@@ -168,10 +241,10 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
 #endif
         v->noise = (uint32_t)(sy->next + 1) * 2654435761u | 1u;
         for (int k = 1; k < SYNTH_OSC; k++)
-            v->phase[k] = m_fract(k * 0.382f);
+            v->phase[k] = k * 0.2f;
     }
     /* u detuned copies of the main oscillator, then the second */
-    float g = 1.0f / m_sqrt((float)u);
+    float g = 1.0f / __builtin_sqrtf((float)u);
     for (int k = 0; k < u; k++) {
         float x = u > 1 ? 2.0f * k / (u - 1) - 1.0f : 0.0f;
         v->wave[k] = (uint8_t)c[SP_WAVE];
@@ -185,16 +258,15 @@ NOINLINE static void note_on(synth *sy, const synth_event *e)
     v->nosc = (uint8_t)(u + !!v->wave[u]);
     v->stage[0] = v->stage[1] = 1;
     v->ev = *e;
-    v->age = sy->age++;
+    v->age = (uint32_t)sy->next; /* the events start in order */
 }
 
 #if SYNTH_SMALL
 /* The release's oscillators: one sample at a time, the same operations in the same order as
  * the vector code below, so both builds give the same samples (the vector constants and the
  * four-way branches cost about 600 bytes). */
-NOINLINE HL_FLOATCALL static float frac1(float q) { return q - (float)(int32_t)q; } /* q >= 0 */
 
-HL_FLOATCALL static float saw1(float q, float dp, float idt)
+static float saw1(float q, float dp, float idt)
 {
     float y = q + q - 1.0f, t1 = q * idt, t2 = (q - 1.0f) * idt;
     if (q < dp)
@@ -215,8 +287,8 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
         else if (w == SYNTH_WAVE_TRIANGLE)
             y = 1.0f - 2.0f * abs1(x);
         else if (w == SYNTH_WAVE_SINE) {
-            y = 4.0f * x * (1.0f - abs1(x));
-            y *= 0.775f + 0.225f * abs1(y);
+            y = x * (1.0f - abs1(x)); /* as below */
+            y *= 3.1f + 3.6f * abs1(y);
         } else if (w != SYNTH_WAVE_SAW) { /* noise, as in the vector code also for waves out of range */
             uint32_t n = v->noise;
             n ^= n << 13;
@@ -228,7 +300,7 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
         t[i][0] += y * v->gl[k];
         t[i][1] += y * v->gr[k];
     }
-    v->phase[k] = m_fract(p0 + SYNTH_BLOCK * dp);
+    v->phase[k] = frac1(p0 + SYNTH_BLOCK * dp);
 }
 #else
 static v4 frac4(v4 q) { return q - __builtin_convertvector(__builtin_convertvector(q, v4i), v4); } /* q >= 0 */
@@ -260,9 +332,9 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
             y = saw4(q, dp, idt) - saw4(frac4(q + pw), dp, idt);
         else if (w == SYNTH_WAVE_TRIANGLE)
             y = 1.0f - 2.0f * abs4(x);
-        else if (w == SYNTH_WAVE_SINE) { /* parabola, refined: within 0.1% of sin */
-            y = 4.0f * x * (1.0f - abs4(x));
-            y *= 0.775f + 0.225f * abs4(y);
+        else if (w == SYNTH_WAVE_SINE) { /* a parabola of height 1/4, refined: within 0.1% of sin */
+            y = x * (1.0f - abs4(x));
+            y *= 3.1f + 3.6f * abs4(y);
         } else
             for (int j = 0; j < 4; j++) {
                 n ^= n << 13;
@@ -274,7 +346,7 @@ NOINLINE static void osc_block(synth_voice *v, int k, float dp, float pw, float 
         V4(t[1] + b) += y * gr;
     }
     v->noise = n;
-    v->phase[k] = m_fract(p0 + SYNTH_BLOCK * dp);
+    v->phase[k] = frac1(p0 + SYNTH_BLOCK * dp);
 }
 
 #endif
@@ -285,7 +357,7 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
 {
     float time = sy->block * (SYNTH_BLOCK / (float)SYNTH_RATE);
     const float *c = sy->val[v->ev.instr];
-    float vel = v->ev.vel * (1.0f / 127.0f), m0 = v->env[1], *k = sy->vk;
+    float vel = v->ev.vel * (1.0f / 127.0f), *k = sy->vk;
     k[LK_A0] = v->env[0] * vel;
     /* the envelopes, a block on; each: its attack step, decay factor, sustain, release factor */
     for (int j = 0; j < 2; j++) {
@@ -306,11 +378,13 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
     if (v->stage[0] == 3 && v->env[0] < 1e-3f) /* faded out: -60 dB */
         v->stage[0] = 0;
     k[LK_DA] = (v->env[0] * vel - k[LK_A0]) * (1.0f / SYNTH_BLOCK);
-    float mod = 0.5f * (m0 + v->env[1]);
-    float lfo = m_sin(M_TAU_F * m_fract(c[SP_LFORATE] * time)); /* times a depth, often 0 */
+    float mod = v->env[1]; /* the modulation envelope at the block's end */
+    float lfo = 0.0f; /* times a depth, often 0: the release computes it anyway (shorter) */
+    if (SYNTH_SMALL || c[SP_LFOPITCH] != 0.0f || c[SP_LFOCUT] != 0.0f)
+        lfo = sin_(M_TAU_F * frac1(c[SP_LFORATE] * time));
     float note = v->ev.note + c[SP_TUNE];
-    float inc = 1.8539227e-4f * /* Hz of MIDI note 0 over the rate */
-                exp2_((note + c[SP_ENVPITCH] * mod + lfo * c[SP_LFOPITCH] * 0.01f) * (1.0f / 12.0f));
+    float pitch = (note + c[SP_ENVPITCH] * mod + lfo * c[SP_LFOPITCH] * 0.01f) * (1.0f / 12.0f);
+    float inc = 1.8539227e-4f * MEMO(sy->memo[vi][0], exp2_, pitch); /* Hz of MIDI note 0 over the rate */
     float drive = c[SP_DRIVE] * 8.0f;
 #if SYNTH_SMALL
     float (*t)[2] = sy->osc;
@@ -336,8 +410,9 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
     static const float modes[SYNTH_FILTER_COUNT][3] PACKED = { { 1, 0, 0 }, { 0, 0, 0.5f }, { 0, 0.5f, 0 }, { 1, -0.5f, -0.5f } };
     int mode = (int)c[SP_FILTER] & 3;
     float oct = c[SP_ENVCUT] * mod + c[SP_LFOCUT] * lfo + c[SP_KEYTRACK] * (note - 60.0f) * (1.0f / 12.0f);
-    float hz = clamp_(c[SP_CUTOFF] * exp2_(oct), 10.0f, 0.45f * SYNTH_RATE);
-    float w = mode ? m_tan(M_PI_F / SYNTH_RATE * hz) : 0.0f, r = 2.0f - 1.96f * c[SP_RESO];
+    float hz = m_min(c[SP_CUTOFF] * MEMO(sy->memo[vi][1], exp2_, oct), 0.45f * SYNTH_RATE); /* > 0 always */
+    float w = mode ? MEMO(sy->memo[vi][2], tan_, M_PI_F / SYNTH_RATE * hz) : 0.0f;
+    float r = 2.0f - 1.96f * c[SP_RESO];
     float f1 = 1.0f / (1.0f + w * (w + r)), f2 = w * f1;
     k[0] = f1 + f1 - 1.0f;
     k[1] = -2.0f * f2;
@@ -347,7 +422,7 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
     k[5] = modes[mode][0];
     k[6] = modes[mode][1] * r;
     k[7] = modes[mode][2];
-    float pan = clamp_(c[SP_PAN], -1.0f, 1.0f);
+    float pan = c[SP_PAN]; /* -1..1 from byte 1 on (byte 0, which no song text gives: -1.008) */
     for (int ch = 0; ch < 2; ch++) {
         float gain = v->stage[0] ? c[SP_GAIN] * m_min(1.0f, ch ? 1.0f + pan : 1.0f - pan) : 0.0f;
         k[LK_L + ch] = gain;
@@ -359,13 +434,16 @@ NOINLINE static void voice_block(synth *sy, synth_voice *v, int vi)
          * acc[frame][lane & 3][bus] in the order lanes_block adds its vectors' elements: the same sums
          * without the lane buffers. Lanes it skips (silent voices) only ever add zeros there. */
         float *fs = v->fs[ch], s1 = fs[0], s2 = fs[1];
+        float fi = 0.0f; /* i + 1 */
         for (int i = 0; i < SYNTH_BLOCK; i++) {
+            fi += 1.0f;
             float x = t[i][ch] * (1.0f + drive) / (1.0f + drive * abs1(t[i][ch])); /* x itself at drive 0 */
             float n1 = k[0] * s1 + k[1] * (s2 - x), n2 = k[2] * s1 + k[3] * s2 + k[4] * x;
-            float y = (k[5] * x + k[6] * (s1 + n1) + k[7] * (s2 + n2)) * (k[LK_A0] + (float)(i + 1) * k[LK_DA]);
+            float y = (k[5] * x + k[6] * (s1 + n1) + k[7] * (s2 + n2)) * (k[LK_A0] + fi * k[LK_DA]);
             s1 = n1;
             s2 = n2;
-            V4(sy->acc[i][(2 * vi + ch) & 3]) += y * V4(k + LK_L);
+            for (int j = 0; j < 4; j++)
+                sy->acc[i][(2 * vi + ch) & 3][j] += y * k[LK_L + j];
         }
         fs[0] = s1;
         fs[1] = s2;
@@ -439,14 +517,22 @@ static void render_block(synth *sy)
     const song *s = sy->song;
     const float *mc = sy->val[SONG_MASTER];
     int b = ++sy->block, lanes = 0;
-    float step = b * SYNTH_BLOCK / sy->frames_per_step;
+    X87_SINGLE(); /* (the host may have changed it between calls) */
+    float step = b * (float)SYNTH_BLOCK / sy->frames_per_step;
+    int whole = (int)step; /* keys are on whole steps: passed when at most this */
     for (const song_auto *k = s->autom, *end = k + s->nauto; k < end; k++) { /* the last key passed in each (instr, param) group */
         const song_auto *n = k + 1;
         int same = n < end && n->instr == k->instr && n->param == k->param;
-        if (k->step > step || (same && n->step <= step))
+        if (k->step > whole || (same && n->step <= whole))
             continue;
         float d = same ? (n->value - k->value) * (step - k->step) / (n->step - k->step) : 0.0f;
-        sy->val[k->instr][k->param] = derive(k->param, k->value + d);
+        float byte = k->value + d;
+#if !SYNTH_SMALL /* the editor's build derives only what moved (as MEMO) */
+        if (byte == sy->amemo[k - s->autom])
+            continue;
+        sy->amemo[k - s->autom] = byte;
+#endif
+        sy->val[k->instr][k->param] = derive(k->param, byte);
     }
     for (; sy->next < sy->nevents && sy->event[sy->next].block <= b; sy->next++)
         note_on(sy, &sy->event[sy->next]);
@@ -474,7 +560,7 @@ static void render_block(synth *sy)
     /* the effects' settings: the delay in frames, the reverb lines' gains for the decay time (and
      * 1/sqrt(8), which keeps Hadamard unitary); each line's last input, kept in the synth by the
      * release, four frames of it in the vector code */
-    int dt = (int)clamp_(mc[SP_DELAY_TIME] * sy->frames_per_step, SYNTH_BLOCK, SYNTH_DELAY_LEN - SYNTH_BLOCK);
+    int dt = imin(imax((int)(mc[SP_DELAY_TIME] * sy->frames_per_step), SYNTH_BLOCK), SYNTH_DELAY_LEN - SYNTH_BLOCK);
     float g[SYNTH_REVERB_LINES];
 #if SYNTH_SMALL
     float *last = sy->lp;
@@ -482,7 +568,8 @@ static void render_block(synth *sy)
     fxv last[2 + SYNTH_REVERB_LINES];
 #endif
     for (int k = 0; k < SYNTH_REVERB_LINES; k++)
-        g[k] = m_exp(-6.9077553f * rev_len[k] / (m_max(mc[SP_REVERB_TIME], 0.01f) * SYNTH_RATE)) * 0.35355339f;
+        g[k] = MEMO(sy->memo[SYNTH_VOICES + k][0], exp2_, /* -60 dB in the decay time */
+                    -9.9657843f * rev_len[k] / (m_max(mc[SP_REVERB_TIME], 0.01f) * SYNTH_RATE)) * 0.35355339f;
 #if !SYNTH_SMALL
     for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++)
         last[j] = FX_SPLAT(sy->lp[j]);
@@ -517,24 +604,24 @@ static void render_block(synth *sy)
                     y[j] = p + q;
                     y[j + h] = p - q;
                 }
-        /* into the lines through a two-tap lowpass a x[i] + (1 - a) x[i-1] */
+        /* into the lines through a two-tap lowpass x[i] + a (x[i-1] - x[i]), a = damping / 2 */
         for (int j = 0; j < 2 + SYNTH_REVERB_LINES; j++) {
             int w = at & (SYNTH_DELAY_LEN - 1);
-            float *ring = sy->ring[j], d = 1.0f - 0.5f * mc[j < 2 ? SP_DELAY_DAMP : SP_REVERB_DAMP];
+            float *ring = sy->ring[j], a = 0.5f * mc[j < 2 ? SP_DELAY_DAMP : SP_REVERB_DAMP];
             if (j >= 2)
                 y[j] = j & 2 ? y[j] + x[3] : y[j] - x[3];
-            fxv out = d * y[j] + (1.0f - d) * FX_PREV(last[j], y[j]);
+            fxv out = y[j] + a * (FX_PREV(last[j], y[j]) - y[j]);
             FX_AT(ring + w) = out;
             if (FX_N > 1 && !w) /* the mirror */
                 FX_AT(ring + SYNTH_DELAY_LEN) = out;
             last[j] = y[j];
         }
-        /* master gain and a peak limiter: instant attack, so no sample passes the threshold, and a
-         * release of about 150 ms */
+        /* master gain and a peak limiter: instant attack, so no sample passes the threshold 0.9,
+         * and a release of about 150 ms; the envelope rests at the threshold (gain 1) */
         for (int f = 0; f < FX_N; f++) {
             float l = FX_LANE(x[0], f) * mc[SP_MASTER_GAIN], r = FX_LANE(x[1], f) * mc[SP_MASTER_GAIN];
-            float env = sy->lim_env = m_max(m_max(abs1(l), abs1(r)), m_max(sy->lim_env * 0.99985f, 0.1f));
-            float gain = m_min(1.0f, 0.9f / env);
+            float env = sy->lim_env = m_max(m_max(abs1(l), abs1(r)), m_max(sy->lim_env * 0.99985f, 0.9f));
+            float gain = 0.9f / env;
             sy->buf[2 * (i + f)] = l * gain;
             sy->buf[2 * (i + f) + 1] = r * gain;
         }
@@ -558,6 +645,8 @@ SYNTH_CALL void synth_render(synth *sy, float *out, int frames)
     }
 }
 
+/* what only the editor calls: the release plays from the start and knows no units */
+#ifndef HL_PLAYER
 SYNTH_CALL void synth_seek(synth *sy, int frame)
 {
     if (frame < sy->frame)
@@ -567,6 +656,9 @@ SYNTH_CALL void synth_seek(synth *sy, int frame)
         render_block(sy);
     sy->frame = frame;
 }
+
+SYNTH_CALL float synth_param_value(int param, float byte) { return param_value(param, byte); }
+#endif
 
 /* ---- the binary song (song.h; song_to_binary in song.c writes it) ---- */
 

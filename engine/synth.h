@@ -47,8 +47,7 @@ typedef struct synth {
     const song *song;
     int32_t frame;              /* the next frame synth_render writes */
     int32_t block;              /* the block held in buf */
-    int32_t nevents, next;
-    uint32_t age;
+    int32_t nevents, next;      /* next: the event to start next (and the voices' age) */
     float frames_per_step, lim_env;
     float vk[14] __attribute__((aligned(16)));  /* a voice's coefficients for a block (synth.c) */
     float lp[2 + SYNTH_REVERB_LINES];   /* last inputs of the damping taps: delay, then reverb lines */
@@ -60,6 +59,8 @@ typedef struct synth {
             float lane[SYNTH_BLOCK][2 * SYNTH_VOICES] __attribute__((aligned(16)));
             float lk[14][2 * SYNTH_VOICES] __attribute__((aligned(16)));   /* lane coefficients (synth.c) */
             float fs[2][2 * SYNTH_VOICES] __attribute__((aligned(16)));    /* lane filter states */
+            float memo[SYNTH_VOICES + SYNTH_REVERB_LINES][3][2]; /* the voices' and reverb's last exp, tan (synth.c) */
+            float amemo[SONG_MAX_AUTO];     /* each automation key's last byte (synth.c) */
         };
         struct {
             float acc[SYNTH_BLOCK][4][4] __attribute__((aligned(16)));     /* the buses' sums (synth.c) */
@@ -80,20 +81,22 @@ SYNTH_CALL void synth_init(synth *sy, const song *s);
  * end it writes silence. */
 SYNTH_CALL void synth_render(synth *sy, float *stereo, int frames);
 
+#ifndef HL_PLAYER /* the editor's: the release plays from the start and shows no units */
 /* Moves to `frame`, exactly: what follows is what playing up to it would give. Forward it
  * renders the frames in between; backward it starts over from 0. Both cost time in
  * proportion to the distance (about 1/200 of it in real time): hosts that scrub render the
  * whole song once into a buffer and read ranges from it. */
 SYNTH_CALL void synth_seek(synth *sy, int frame);
 
+/* A parameter byte (fractional while automation moves it) in its unit: Hz, seconds,
+ * linear gain for dB parameters, and plain numbers otherwise. */
+SYNTH_CALL float synth_param_value(int param, float byte);
+#endif
+
 /* Song length in frames (bars * beats * 60 / tempo seconds). */
 SYNTH_CALL int synth_length(const song *s);
 
 /* Frame at which a grid step starts (steps from the song's start). */
 SYNTH_CALL int synth_step_frame(const song *s, int step);
-
-/* A parameter byte (fractional while automation moves it) in its unit: Hz, seconds,
- * linear gain for dB parameters, and plain numbers otherwise. */
-SYNTH_CALL float synth_param_value(int param, float byte);
 
 #endif

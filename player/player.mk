@@ -49,11 +49,15 @@ $(RELEASE)/obj/win32/%.o: %.c
 # (and out of the link-time optimization, which could do the same)
 $(RELEASE)/obj/win32/player/crt_win32.o: WIN_CFLAGS += -fno-tree-loop-distribute-patterns -fno-builtin
 $(RELEASE)/obj/win32/player/crt_win32.o: WIN_LTO :=
-# the synth without some of GCC's passes that move code out of loops or merge it (they lengthen
-# the lives of values, and i686 has eight SSE registers): measured, 120 bytes less code and 39
-# smaller packed than without them (only here: over the whole player they pack larger)
-SYNTH_WIN_CFLAGS := -fno-tree-loop-im -fno-move-loop-invariants -fno-tree-dominator-opts -fno-tree-fre \
-                    -fno-tree-tail-merge -fno-shrink-wrap
+# the synth's float math on the x87 rather than SSE: shorter instructions (fmul from memory is
+# 3 bytes where mulss is 5, fld1 2 where a constant is 8) and exp, sin and tan as the x87's own
+# (synth.c, which sets single precision: the same samples as the SSE builds, test_synth_x87).
+# Then without some of GCC's passes that move code out of loops or merge it: they lengthen
+# the lives of values, and the x87 has eight registers. Measured: 4,792 bytes of code with
+# SSE and the first five of these, 4,380 now (docs/perf.md)
+SYNTH_WIN_CFLAGS := -mfpmath=387 -fexcess-precision=fast -fno-tree-loop-im -fno-move-loop-invariants \
+                    -fno-tree-dominator-opts -fno-tree-fre -fno-tree-tail-merge -fno-gcse -fno-strict-aliasing \
+                    -fno-rerun-cse-after-loop -fno-lra-remat -fno-inline-functions-called-once -fno-cprop-registers
 $(RELEASE)/obj/win32/engine/synth.o: WIN_CFLAGS += $(SYNTH_WIN_CFLAGS)
 # and on its own, not in the link-time optimization: 105 bytes smaller packed, and its code
 # is the code `make bench` measures

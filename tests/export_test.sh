@@ -197,13 +197,16 @@ PY
 }
 
 # a kernel without 32-bit emulation (ia32_emulation=off) runs 32-bit wine through qemu-i386,
-# which deps-wine.sh registered: about 30 times slower (a start takes minutes), so patience
+# which deps-wine.sh registered: about 30 times slower, and the synth's x87 code more (qemu
+# computes each x87 operation in 80 bits by software): each start renders the song for about
+# 8 minutes here. So patience, and two of the scenes: the intro (with the whole song's sound)
+# and the last (the largest code); demo64.exe below checks all four under wine64
 emulated=no
 if grep -qx enabled /proc/sys/fs/binfmt_misc/qemu-i386 2>/dev/null; then
     emulated=yes
     export QEMU_RESERVED_VA=0xffff0000 # the whole 32-bit space for wine's fixed mappings
 fi
-[ $emulated = yes ] && limit=600 || limit=60
+[ $emulated = yes ] && limit=1500 || limit=60
 w32=$(timeout $limit wine "$rel/demo.exe" -w 64x36 --time 1 --frames 1 2>&1); rc=$?
 # can this kernel run 32-bit code at all? (some are built or booted without ia32 emulation)
 ia32=yes
@@ -213,7 +216,7 @@ if [ -x /lib/ld-linux.so.2 ]; then
 fi
 if [ "$rc" -eq 0 ] && [ $emulated = yes ]; then
     ok "demo.exe runs under wine (32-bit, through qemu-i386)"
-    check_player wine "$rel/demo.exe" "wine via qemu-i386: demo.exe" "20 70 120 170" 8 all
+    check_player wine "$rel/demo.exe" "wine via qemu-i386: demo.exe" "20 170" 16 all
 elif [ "$rc" -eq 0 ]; then
     ok "demo.exe runs under wine (32-bit)"
     check_player wine "$rel/demo.exe" "wine: demo.exe"

@@ -497,6 +497,49 @@ static void test_golden(void **state)
     free(ex);
 }
 
+/* Every build of the synth gives the same samples, bit for bit: the editor's vector code
+ * (test_synth), the release's scalar code (test_synth_small) and that code on the x87 as the
+ * release compiles it (test_synth_x87) all match one hash of the demo's whole render and of the
+ * features song (written with the goldens). Where a build differs, so does its hash. */
+static uint64_t fnv(const float *x, size_t n)
+{
+    uint64_t h = 14695981039346656037ull;
+    const uint8_t *b = (const uint8_t *)x;
+    for (size_t i = 0; i < n * sizeof *x; i++)
+        h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+static void test_same_samples_every_build(void **state)
+{
+    (void)state;
+    const char *path = "tests/golden/song_samples.txt";
+    assert_int_equal(song_parse(&small, "features", features_song, strlen(features_song)), 0);
+    float *x = render_small(2 * SYNTH_RATE);
+    uint64_t now[2] = { fnv(full, 2 * (size_t)frames), fnv(x, 4 * SYNTH_RATE) }, want[2];
+    free(x);
+    if (getenv("HOTLOOP_GOLDEN_UPDATE")) {
+        FILE *f = fopen(path, "w");
+        assert_non_null(f);
+        fprintf(f, "demo %016llx\nfeatures %016llx\n", (unsigned long long)now[0], (unsigned long long)now[1]);
+        fclose(f);
+        fprintf(stderr, "wrote %s\n", path);
+        return;
+    }
+    FILE *f = fopen(path, "r");
+    if (!f)
+        fail_msg("%s is missing: run with HOTLOOP_GOLDEN_UPDATE=1 to make it", path);
+    unsigned long long a = 0, b = 0;
+    int got = fscanf(f, "demo %llx features %llx", &a, &b);
+    fclose(f);
+    assert_int_equal(got, 2);
+    want[0] = a, want[1] = b;
+    if (now[0] != want[0])
+        fail_msg("the demo renders other samples than %s says (hash %016llx)", path, (unsigned long long)now[0]);
+    if (now[1] != want[1])
+        fail_msg("the features song renders other samples than %s says (hash %016llx)", path, (unsigned long long)now[1]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -513,6 +556,7 @@ int main(void)
         cmocka_unit_test(test_kick_is_low),
         cmocka_unit_test(test_limiter),
         cmocka_unit_test(test_golden),
+        cmocka_unit_test(test_same_samples_every_build),
     };
     return cmocka_run_group_tests(tests, setup_demo, teardown_demo);
 }
