@@ -918,23 +918,23 @@ static void by_object(exporter *x, const pack_image *im, const float *cost, expo
     int nown = 0;
     snprintf(path, sizeof path, "%s/demo.raw.map", x->out);
     FILE *f = fopen(path, "r");
-    while (own && f && fgets(line, sizeof line, f)) { /* the objects compiled for the link: their sections' names */
-        char file[PATH_MAX], obj[PATH_MAX + 16];
-        const char *o;
-        if (sscanf(line, "LOAD %4095s", file) == 1 && (o = strstr(file, "/obj/win32/"))) {
-            snprintf(obj, sizeof obj, "%s%s", x->out, o);
-            snprintf(line, sizeof line, "%.*s", (int)(strlen(o + 11) - 2), o + 11);
-            int i = obj_index(s, line);
-            if (i >= 0)
-                nown = coff_sections(obj, i, own, nown, OWNERS);
-        }
-    }
-    if (f)
-        rewind(f);
     while (f && fgets(line, sizeof line, f)) {
         char a[256], file[PATH_MAX];
         unsigned long long addr, size;
         int k; /* fields read from the line */
+        const char *o;
+        /* the objects compiled for the link (listed before the sections): their sections' names */
+        if (sscanf(line, "LOAD %4095s", file) == 1) {
+            if (own && (o = strstr(file, "/obj/win32/"))) {
+                char obj[PATH_MAX + 16];
+                snprintf(obj, sizeof obj, "%s%s", x->out, o);
+                snprintf(a, sizeof a, "%.*s", (int)(strlen(o + 11) - 2), o + 11);
+                int i = obj_index(s, a);
+                if (i >= 0)
+                    nown = coff_sections(obj, i, own, nown, OWNERS);
+            }
+            continue;
+        }
         if (sec[0] && sscanf(line, " 0x%llx 0x%llx %4095s", &addr, &size, file) == 3) /* the rest of a long one */
             snprintf(a, sizeof a, "%s", sec);
         else if ((k = sscanf(line, " %255s 0x%llx 0x%llx %4095s", a, &addr, &size, file)) == 1 && a[0] == '.') {
@@ -952,8 +952,9 @@ static void by_object(exporter *x, const pack_image *im, const float *cost, expo
          * link-time optimizer's object by section name, else "shared constants" (its pool of
          * float and string constants, and the rare function no object names) */
         char name[48], key[64];
-        const char *o = strstr(file, "/obj/win32/"), *lib = strrchr(file, '/');
+        const char *lib = strrchr(file, '/');
         int i = -1;
+        o = strstr(file, "/obj/win32/");
         if (strstr(file, ".ltrans")) {
             int nth = sec_key(a, key, sizeof key);
             for (int j = 0; key[0] && i < 0 && j < nown; j++)

@@ -92,7 +92,7 @@ static float memo(float *m, float (*f)(float), float x)
 static float clamp_(float x, float lo, float hi) { return m_min(m_max(x, lo), hi); }
 static int imin(int a, int b) { return a < b ? a : b; }
 static int imax(int a, int b) { return a > b ? a : b; }
-/* andps: unlike m_abs, 0 for -0, which changes nothing where it is used (and needs no branch) */
+/* one instruction (fabs, andps): unlike m_abs, 0 for -0, which changes nothing where it is used */
 static float abs1(float x) { return __builtin_fabsf(x); }
 
 /* ---- parameter units ---- */

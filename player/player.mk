@@ -54,7 +54,7 @@ $(RELEASE)/obj/win32/player/crt_win32.o: WIN_LTO :=
 # (synth.c, which sets single precision: the same samples as the SSE builds, test_synth_x87).
 # Then without some of GCC's passes that move code out of loops or merge it: they lengthen
 # the lives of values, and the x87 has eight registers. Measured: 4,792 bytes of code with
-# SSE and the first five of these, 4,380 now (docs/perf.md)
+# SSE and the first five of these, 4,088 now with the rest (docs/perf.md)
 SYNTH_WIN_CFLAGS := -mfpmath=387 -fexcess-precision=fast -fno-tree-loop-im -fno-move-loop-invariants \
                     -fno-tree-dominator-opts -fno-tree-fre -fno-tree-tail-merge -fno-gcse -fno-strict-aliasing \
                     -fno-rerun-cse-after-loop -fno-lra-remat -fno-inline-functions-called-once -fno-cprop-registers

@@ -17,6 +17,7 @@
 #include "synth.h"
 #include "diag.h"
 #include "hlmath.h"
+#include "inifile.h"
 
 static song demo;
 static float *full;    /* the whole demo, rendered once */
@@ -501,14 +502,7 @@ static void test_golden(void **state)
  * (test_synth), the release's scalar code (test_synth_small) and that code on the x87 as the
  * release compiles it (test_synth_x87) all match one hash of the demo's whole render and of the
  * features song (written with the goldens). Where a build differs, so does its hash. */
-static uint64_t fnv(const float *x, size_t n)
-{
-    uint64_t h = 14695981039346656037ull;
-    const uint8_t *b = (const uint8_t *)x;
-    for (size_t i = 0; i < n * sizeof *x; i++)
-        h = (h ^ b[i]) * 1099511628211ull;
-    return h;
-}
+static uint64_t fnv(const float *x, size_t n) { return inifile_hash((const char *)x, n * sizeof *x); } /* FNV-1a */
 
 static void test_same_samples_every_build(void **state)
 {
