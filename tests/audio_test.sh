@@ -4,7 +4,8 @@
 # writes H.264 with the song muxed in, and the editor plays the song through ALSA:
 # with no sound device it says so in one line and keeps the clock; with ALSA's file
 # plugin as the device (~/.asoundrc), the captured sound is the song from the
-# playhead on, and it jumps with the playhead when the user jumps to the next scene.
+# playhead on, it jumps with the playhead when the user jumps to the next scene, and it
+# goes back with the playhead to the start of a loop range.
 set -u
 . tests/lib/report.sh
 build=${1:-build}
@@ -174,5 +175,25 @@ if wait_for "$tmp/e1.log" 'editing'; then
     else bad "a jump to the next scene: the sound jumps to 144 s (segments: $segs)"; fi
 else
     bad "the editor opened with the file PCM" "$(cat "$tmp/e1.log")"; ed_pid=""
+fi
+
+# a loop range (--loop 100:101.5): the sound goes back to its start with the playhead, each time
+rm -f "$tmp/cap.wav"
+HOME="$tmp/home" "$hl" edit "$tmp/p" --size 320x180 --time 100 --loop 100:101.5 --no-midi --no-hid --no-osc \
+    >"$tmp/e2.log" 2>&1 &
+ed_pid=$!
+if wait_for "$tmp/e2.log" 'editing'; then
+    sleep 6
+    kill "$ed_pid"; wait "$ed_pid"; rc=$?; ed_pid=""
+    segs=$(python3 "$tmp/segments.py" "$tmp/cap.wav" "$tmp/a.wav" 2>&1)
+    read -r -a s <<<"$segs"
+    # every stretch starts at the loop's in point (a frame's step past it at most) and none is foreign
+    starts=("${s[@]:0:${#s[@]}-1}")
+    if [ "$rc" -eq 0 ] && [ "${#starts[@]}" -ge 3 ] && ! grep -q '?' <<<"$segs" &&
+        printf '%s\n' "${starts[@]}" | awk '$1 < 100 || $1 >= 100.2 { exit 1 }'; then
+        ok "a loop range: the sound starts again at its in point, ${#starts[@]} times in 6 s ($segs)"
+    else bad "a loop range: the sound starts again at its in point (exit $rc, segments: $segs)" "$(cat "$tmp/e2.log")"; fi
+else
+    bad "the editor opened with a loop range" "$(cat "$tmp/e2.log")"; ed_pid=""
 fi
 finish

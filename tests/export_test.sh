@@ -142,13 +142,15 @@ start_xvfb || { bad "Xvfb did not start"; finish; }
 # the sound captured from the first of them against the song's render; PATIENCE multiplies the
 # waits (an emulated CPU)
 check_player() {
-    local wine=$1 exe=$2 name=$3 times=${4:-20 70 120 170} p=${5:-1} secs=${6:-2} first=1 t best res pid want
+    local wine=$1 exe=$2 name=$3 times=${4:-20 70 120 170} p=${5:-1} secs=${6:-2} first=1 t best res pid want started state
     rm -f "$tmp/cap.wav"
     for t in $times; do
         # the window has no multisampling: the reference neither
         [ -f "$tmp/w$t/frame_00000.png" ] || "$rel/demo" --time "$t" --samples 0 --out "$tmp/w$t" >/dev/null 2>&1
-        timeout $((90 * p)) "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
-        pid=$!
+        # the waits below bound the run; the timeout only ends a player that hangs (long: a
+        # loaded machine makes an emulated start slower still)
+        timeout $((180 * p)) "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
+        pid=$! started=$SECONDS
         best=""
         for _ in $(seq $((60 * p))); do
             sleep 0.5
@@ -168,6 +170,8 @@ check_player() {
                 sleep 0.5
             done
         fi
+        kill -0 "$pid" 2>/dev/null && state="running after $((SECONDS - started)) s" ||
+            state="ended after $((SECONDS - started)) s"
         kill "$pid" 2>/dev/null
         wait "$pid" 2>/dev/null
         [ -n "$best" ] && [ "$best" -le 230 ] && ok "$name: the window at t=$t is the Linux player's frame ($best px differ)" ||
@@ -177,11 +181,13 @@ check_player() {
             first=0
             # the captured sound from t on is the song's render from t on, sample for sample
             res=$(python3 - "$tmp/cap.wav" "$tmp/song.wav" "$t" <<'PY'
-import sys
+import os, sys
 def pcm(p):
+    if not os.path.exists(p):
+        return b''  # nothing was played: "only 0 frames captured"
     b = open(p, 'rb').read()
     i = b.find(b'data')
-    return b[i + 8:]
+    return b[i + 8:] if i >= 0 else b''
 cap, ref, t = pcm(sys.argv[1]), pcm(sys.argv[2]), float(sys.argv[3])
 start = int(t * 44100) * 4
 n = min(len(cap), len(ref) - start) // 4 * 4
@@ -191,7 +197,9 @@ same = cap[:n] == ref[start:start + n]
 print('%.1f s captured, %s' % (n / 4 / 44100, 'identical' if same else 'different'))
 sys.exit(0 if same else 1)
 PY
-            ) && ok "$name: the captured audio is the song from t=$t ($res)" || bad "$name: the captured audio is the song from t=$t" "$res"
+            ) && ok "$name: the captured audio is the song from t=$t ($res)" ||
+                bad "$name: the captured audio is the song from t=$t" "$res (the player was $state)
+$(cat "$tmp/wine.log")"
         fi
     done
 }
