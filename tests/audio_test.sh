@@ -9,17 +9,8 @@
 set -u
 . tests/lib/report.sh
 build=${1:-build}
-hl="$PWD/$build/hotloop"
-tmp=$(mktemp -d)
-xvfb_pid="" ed_pid=""
-cleanup() {
-    [ -n "$ed_pid" ] && kill "$ed_pid" 2>/dev/null
-    [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
-    wait 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 . tests/lib/xvfb.sh
+window_test "$build"
 
 # segments.py CAPTURE REFERENCE: where each stretch of the capture sits in the reference (seconds)
 cat >"$tmp/segments.py" <<'PY'

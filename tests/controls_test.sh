@@ -8,17 +8,8 @@
 set -u
 . tests/lib/report.sh
 build=${1:-build}
-case $build in /*) hl="$build/hotloop" ;; *) hl="$PWD/$build/hotloop" ;; esac
-tmp=$(mktemp -d)
-xvfb_pid="" ed_pid=""
-cleanup() {
-    [ -n "$ed_pid" ] && kill "$ed_pid" 2>/dev/null
-    [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
-    exec 3>&- 4>&- 2>/dev/null
-    wait 2>/dev/null
-    [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
-}
-trap cleanup EXIT
+. tests/lib/xvfb.sh
+window_test "$build"
 
 
 # --- the command line
@@ -36,7 +27,6 @@ if [ ${#missing[@]} -ne 0 ]; then
     bad "window test: missing ${missing[*]} (apt-get install xvfb x11-apps xdotool)"
     finish
 fi
-. tests/lib/xvfb.sh
 start_xvfb "$tmp/xvfb.log" 110 || { bad "Xvfb did not start" "$(cat "$tmp/xvfb.log")"; finish; }
 
 # value of NAME in FILE's [params] (the first word after '=' that is a number)

@@ -6,16 +6,8 @@
 set -u
 . tests/lib/report.sh
 build=${1:-build}
-hl="$PWD/$build/hotloop"
-tmp=$(mktemp -d)
-xvfb_pid="" ed_pid=""
-cleanup() {
-    [ -n "$ed_pid" ] && kill "$ed_pid" 2>/dev/null
-    [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
-    wait 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
+. tests/lib/xvfb.sh
+window_test "$build"
 
 
 # --- without a display: one line, exit 1; bad options: exit 2
@@ -38,7 +30,6 @@ if [ ${#missing[@]} -ne 0 ]; then
 fi
 
 # a free display number
-. tests/lib/xvfb.sh
 start_xvfb "$tmp/xvfb.log" 90 || { bad "Xvfb did not start" "$(cat "$tmp/xvfb.log")"; finish; }
 
 mkdir -p "$tmp/p"

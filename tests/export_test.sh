@@ -7,17 +7,8 @@
 set -u
 . tests/lib/report.sh
 build=${1:-build}
-hl="$PWD/$build/hotloop"
-tmp=$(mktemp -d)
-xvfb_pid="" wine_pid=""
-cleanup() {
-    [ -n "$wine_pid" ] && kill "$wine_pid" 2>/dev/null
-    [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
-    wait 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 . tests/lib/xvfb.sh
+window_test "$build"
 rel="$tmp/rel"
 
 # differing pixels (any channel off by more than 3%) between two PNGs

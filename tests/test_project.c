@@ -11,72 +11,8 @@
 #include <cmocka.h>
 
 #include "project.h"
-#include "diag.h"
 
-#define DATA "tests/data/"
-
-#define MAX_MSGS 256
-static struct { diag_level level; char text[1024]; } msgs[MAX_MSGS];
-static int nmsgs;
-
-static void record(void *user, diag_level level, const char *line)
-{
-    (void)user;
-    if (nmsgs < MAX_MSGS) {
-        msgs[nmsgs].level = level;
-        snprintf(msgs[nmsgs].text, sizeof msgs[nmsgs].text, "%s", line);
-    }
-    nmsgs++;
-}
-
-static int setup(void **state)
-{
-    (void)state;
-    nmsgs = 0;
-    diag_set_sink(record, NULL);
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    diag_set_sink(NULL, NULL);
-    return 0;
-}
-
-static int msg_line(int i, const char *path)
-{
-    size_t n = strlen(path);
-    if (strncmp(msgs[i].text, path, n) != 0 || msgs[i].text[n] != ':')
-        return 0;
-    return atoi(msgs[i].text + n + 1);
-}
-
-static int has_msg(diag_level level, const char *path, int line, const char *text)
-{
-    for (int i = 0; i < nmsgs && i < MAX_MSGS; i++)
-        if (msgs[i].level == level && msg_line(i, path) == line && strstr(msgs[i].text, text))
-            return 1;
-    return 0;
-}
-
-static void dump_msgs(void)
-{
-    for (int i = 0; i < nmsgs && i < MAX_MSGS; i++)
-        print_message("  %s\n", msgs[i].text);
-}
-
-static char *read_data(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        fail_msg("cannot open %s (run the tests from the repository root)", path);
-    static char buf[1 << 16];
-    *len = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[*len] = '\0';
-    return buf;
-}
+#include "tests/lib/diag_msgs.h"
 
 static int parse_str(project *p, const char *path, const char *text)
 {

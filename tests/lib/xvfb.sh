@@ -12,3 +12,20 @@ start_xvfb() {
     echo "Xvfb $DISPLAY did not start"
     return 1
 }
+
+# window_test BUILD: the start of a window test. Sets hl (BUILD's hotloop; BUILD relative to
+# the repository or absolute) and tmp (a scratch folder, removed at exit unless KEEP is set),
+# and at exit stops what ed_pid and xvfb_pid name.
+window_test() {
+    case $1 in /*) hl="$1/hotloop" ;; *) hl="$PWD/$1/hotloop" ;; esac
+    tmp=$(mktemp -d)
+    xvfb_pid="" ed_pid=""
+    trap window_test_end EXIT
+}
+window_test_end() {
+    [ -n "$ed_pid" ] && kill "$ed_pid" 2>/dev/null
+    [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null
+    exec 3>&- 4>&- 2>/dev/null # a test's pipes to the editor
+    wait 2>/dev/null
+    [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
+}
