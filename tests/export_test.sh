@@ -12,7 +12,8 @@ window_test "$build"
 rel="$tmp/rel"
 
 # differing pixels (any channel off by more than 3%) between two PNGs
-differ() { compare -metric AE -fuzz 3% "$1" "$2" null: 2>&1 | awk '{ print int($1) }'; }
+# (nothing when compare fails: a missing or unreadable picture never counts as a match)
+differ() { compare -metric AE -fuzz 3% "$1" "$2" null: 2>&1 | awk 'NR == 1 && /^[0-9.e+]+( |$)/ { print int($1) }'; }
 
 out=$("$hl" export --out "$rel" 2>&1); rc=$?
 if [ -f "$rel/demo.exe" ] && [ -x "$rel/demo" ]; then ok "export writes demo.exe and demo"; else
@@ -137,13 +138,19 @@ check_player() {
     rm -f "$tmp/cap.wav"
     for t in $times; do
         # the window has no multisampling: the reference neither
-        [ -f "$tmp/w$t/frame_00000.png" ] || "$rel/demo" --time "$t" --samples 0 --out "$tmp/w$t" >/dev/null 2>&1
+        if [ ! -f "$tmp/w$t/frame_00000.png" ]; then
+            mkdir -p "$tmp/w$t"
+            "$rel/demo" --time "$t" --samples 0 --out "$tmp/w$t" >"$tmp/wref.log" 2>&1 ||
+                bad "$name: the Linux player's frame at t=$t" "$(cat "$tmp/wref.log")"
+        fi
         # the waits below bound the run; the timeout only ends a player that hangs (long: a
         # loaded machine makes an emulated start slower still)
         timeout $((180 * p)) "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
         pid=$! started=$SECONDS
         best=""
-        for _ in $(seq $((60 * p))); do
+        # up to 50 s for the first frame (times PATIENCE: an emulated start renders the song for
+        # about 8 minutes), a screenshot each half second
+        while [ $((SECONDS - started)) -lt $((50 * p)) ]; do
             sleep 0.5
             kill -0 "$pid" 2>/dev/null || break
             xwd -root -silent 2>/dev/null | convert xwd:- -crop 640x360+0+0 +repage "$tmp/shot.png" 2>/dev/null || continue
