@@ -147,6 +147,7 @@ check_player() {
         # loaded machine makes an emulated start slower still)
         timeout $((180 * p)) "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
         pid=$! started=$SECONDS
+        ed_pid=$pid # stopped at exit if the test ends early
         best=""
         # up to 50 s for the first frame (times PATIENCE: an emulated start renders the song for
         # about 8 minutes), a screenshot each half second
@@ -172,6 +173,7 @@ check_player() {
             state="ended after $((SECONDS - started)) s"
         kill "$pid" 2>/dev/null
         wait "$pid" 2>/dev/null
+        ed_pid=""
         [ -n "$best" ] && [ "$best" -le 230 ] && ok "$name: the window at t=$t is the Linux player's frame ($best px differ)" ||
             bad "$name: the window at t=$t is the Linux player's frame (${best:-no screenshot} px differ)" \
                 "$(cat "$tmp/wine.log")"
