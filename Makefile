@@ -5,17 +5,30 @@ BUILD   ?= build
 CC      ?= cc
 OPT     ?= -O2
 WERROR  ?= $(if $(CI),-Werror,)
+# every room includes by its own path: the engine and the scenes see only engine/ (the release's
+# boundary, a build fact: an engine file that includes an editor header does not compile);
+# the editor's rooms include each other as "room/file.h" (sources.mk has who may include whom)
 CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
-           -fno-math-errno -D_POSIX_C_SOURCE=200809L -Iengine -Ieditor -I. -MMD -MP
-CXXFLAGS += -std=c++11 $(OPT) -g -Wall -Wextra $(WERROR) -Iengine -Ieditor -MMD -MP
+           -fno-math-errno -D_POSIX_C_SOURCE=200809L -Iengine -MMD -MP
+EDITOR_INC := -Ieditor
+CXXFLAGS += -std=c++11 $(OPT) -g -Wall -Wextra $(WERROR) -Iengine $(EDITOR_INC) -MMD -MP
+# what every program links (headless GL, inih, libm); the editor's own libraries on top
 LDLIBS  += -lEGL -lOpenGL -linih -lm -pthread
 # the editor window: GLFW and Dear ImGui (pkg-config runs at link time, after deps.sh)
 # controllers: ALSA sequencer (MIDI), hidapi (HID), liblo (OSC)
-UI_LIBS  = $(shell pkg-config --libs imgui glfw3 alsa hidapi-hidraw liblo) -lstdc++
+# Standard MIDI File import: libsmf, whose header needs glib's include path
+UI_LIBS  = $(shell pkg-config --libs imgui glfw3 alsa hidapi-hidraw liblo) -lstdc++ \
+           $(shell pkg-config --libs smf 2>/dev/null || echo -lsmf -lglib-2.0)
 UI_CFLAGS = $(shell pkg-config --cflags imgui glfw3)
-# Standard MIDI File import (libsmf, whose header needs glib's include path)
 SMF_CFLAGS = $(shell pkg-config --cflags smf)
-LDLIBS  += $(shell pkg-config --libs smf 2>/dev/null || echo -lsmf -lglib-2.0)
+
+# the fuzzers' build (scripts/fuzz.sh): clang's libFuzzer with ASan + UBSan, in build/fuzz
+ifeq ($(FUZZ),1)
+CC      := clang
+CXX     := clang++
+WERROR  :=
+CFLAGS  += -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+endif
 
 ifeq ($(SAN),1)
 CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
@@ -23,15 +36,20 @@ CXXFLAGS += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-r
 LDFLAGS += -fsanitize=address,undefined
 endif
 
-ENGINE_SRC := $(wildcard engine/*.c)
-SCENE_SRC  := $(wildcard scenes/*.c)
-EDITOR_SRC := $(filter-out editor/main.c,$(wildcard editor/*.c)) $(wildcard editor/*.cpp)
+include sources.mk
 TEST_SRC   := $(wildcard tests/test_*.c)
 
-LIB_OBJ  := $(patsubst %.cpp,$(BUILD)/%.o,$(patsubst %.c,$(BUILD)/%.o,$(ENGINE_SRC) $(SCENE_SRC) $(EDITOR_SRC)))
-LIB      := $(BUILD)/libhotloop.a
+# one library per component (sources.mk), linked as one group: the engine's editor build reports
+# through editor/text's diag, which calls back into nothing of the engine's
+lib_of    = $(BUILD)/lib/libhl_$(1).a
+objs_of   = $(patsubst %.cpp,$(BUILD)/%.o,$(patsubst %.c,$(BUILD)/%.o,$(1)))
+LIBS      := $(foreach c,$(COMPONENTS),$(call lib_of,$(c)))
+LINK_LIBS := -Wl,--start-group $(LIBS) -Wl,--end-group
 HOTLOOP  := $(BUILD)/hotloop
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+# the tests of the controllers' backends (ALSA, hidapi, liblo) and of MIDI import (libsmf) link the
+# editor's libraries; every other test links only headless GL, inih and libm
+UI_TESTS := $(addprefix $(BUILD)/tests/,test_controls test_midi)
 DEPS_OK  := build/.deps-ok
 
 .PHONY: all run test test-unit san fuzz golden bench deps clean export
@@ -45,26 +63,32 @@ $(BUILD)/%.o: %.c | $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(BUILD)/editor/midi_import.o: CFLAGS += $(SMF_CFLAGS)
+# the editor's rooms, the tests and the benches see editor/ too; the engine and the scenes do not
+$(BUILD)/editor/%.o $(BUILD)/tests/%.o $(BUILD)/bench/%.o: CFLAGS += $(EDITOR_INC) -I.
+$(BUILD)/editor/sound/midi_import.o: CFLAGS += $(SMF_CFLAGS)
 
 $(BUILD)/%.o: %.cpp | $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) $(UI_CFLAGS) -c $< -o $@
 
-$(LIB): $(LIB_OBJ)
-	@rm -f $@
-	$(AR) rcs $@ $^
+define component_lib
+$(call lib_of,$(1)): $(call objs_of,$($(shell echo $(1) | tr a-z A-Z)_SRC))
+	@mkdir -p $$(dir $$@)
+	@rm -f $$@
+	$$(AR) rcs $$@ $$^
+endef
+$(foreach c,$(COMPONENTS),$(eval $(call component_lib,$(c))))
 
-$(HOTLOOP): $(BUILD)/editor/main.o $(LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)
+$(HOTLOOP): $(BUILD)/editor/main.o $(LIBS)
+	$(CC) $(LDFLAGS) -o $@ $< $(LINK_LIBS) $(LDLIBS) $(UI_LIBS)
 
 # the release: demo.exe (Win32) and demo (Linux) in build/release, from the bundled demo
 include player/player.mk
 export: all
 	$(HOTLOOP) export
 
-$(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS)
+$(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIBS)
+	$(CC) $(LDFLAGS) -o $@ $< $(LINK_LIBS) $(LDLIBS) $(UI_LIBS)
 # the synth's code size is taken as the release compiles it: its flags and HL_PLAYER
 $(BUILD)/bench/bench_synth.o: CFLAGS += -DSYNTH_RELEASE_FLAGS='"$(filter-out -MMD -MP -I% -D% -W%,$(WIN_CFLAGS)) -DHL_PLAYER $(SYNTH_WIN_CFLAGS)"'
 $(BUILD)/bench/bench_synth.o: player/player.mk
@@ -72,8 +96,8 @@ $(BUILD)/bench/bench_synth.o: player/player.mk
 # the synth as the release computes it: on the x87 (player/player.mk)
 $(BUILD)/tests/test_synth_x87.o: CFLAGS += -mfpmath=387 -fexcess-precision=fast
 
-$(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(UI_LIBS) -lcmocka
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIBS)
+	$(CC) $(LDFLAGS) -o $@ $< $(LINK_LIBS) $(LDLIBS) $(if $(filter $@,$(UI_TESTS)),$(UI_LIBS)) -lcmocka
 
 # The editor window on the bundled demo; with no display, a contact sheet instead.
 run: all
@@ -92,6 +116,15 @@ test-unit: all $(TESTS)
 
 san: $(DEPS_OK)
 	@$(MAKE) --no-print-directory BUILD=build/san SAN=1 OPT=-O1 all $(patsubst $(BUILD)/%,build/san/%,$(TESTS))
+
+# the fuzz targets (tests/fuzz_*.c) link only the libraries of what they parse
+FUZZ_COMPONENTS := export controls live text platform engine
+FUZZERS := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/fuzz_*.c))
+$(BUILD)/tests/fuzz_%: $(BUILD)/tests/fuzz_%.o $(foreach c,$(FUZZ_COMPONENTS),$(call lib_of,$(c)))
+	$(CC) -fsanitize=fuzzer,address,undefined -o $@ $< \
+	    -Wl,--start-group $(foreach c,$(FUZZ_COMPONENTS),$(call lib_of,$(c))) -Wl,--end-group -linih -lm
+.PHONY: fuzzers
+fuzzers: $(FUZZERS)
 
 # the fuzzers for longer (seconds per fuzzer: make fuzz FUZZ_SECONDS=600)
 FUZZ_SECONDS ?= 300

@@ -6,9 +6,9 @@
 #include <string.h>
 #include "clock.h"
 #include "demo.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "gl.h"
-#include "offscreen.h"
+#include "platform/offscreen.h"
 
 static double median(double *v, int n)
 {

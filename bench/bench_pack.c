@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include "fsio.h"
-#include "pack.h"
+#include "platform/fsio.h"
+#include "export/pack.h"
 #include "unpack.h"
 
 static double now_ms(void)

@@ -9,10 +9,10 @@
 #include <unistd.h>
 #include "clock.h"
 #include "diag.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "gl.h"
-#include "live.h"
-#include "offscreen.h"
+#include "live/live.h"
+#include "platform/offscreen.h"
 
 #define SAVES 50
 #define W 640

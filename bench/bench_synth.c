@@ -9,7 +9,7 @@
 #include <string.h>
 #include <time.h>
 #include "song.h"
-#include "soundtrack.h"
+#include "sound/soundtrack.h"
 #include "synth.h"
 #include "hlmath.h"
 

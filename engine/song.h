@@ -143,7 +143,7 @@ int song_parse(song *out, const char *path, const char *text, size_t len);
 int song_reload(song *cur, const char *path, const char *text, size_t len);
 
 /* The same from a file; a file that cannot be read is one error. The engine does no file I/O:
- * this one is the host's (editor/song_file.c). */
+ * this one is the host's (editor/sound/song_file.c). */
 int song_load_file(song *out, const char *path);
 
 double song_length_seconds(const song *s);

@@ -1,5 +1,5 @@
 /* unpack: the release's decompressor. The packed player (player/stub_win32.c) carries the
- * real one compressed by editor/pack.c with the model below, after an x86 call filter.
+ * real one compressed by editor/export/pack.c with the model below, after an x86 call filter.
  *
  * The model mixes contexts, bit by bit, as the demoscene's packers do: ten context
  * models each predict the next bit from a table of adaptive probabilities; two mixers

@@ -6,8 +6,8 @@
 #include <string.h>
 #include "demo.h"
 #include "frozen.h"
-#include "image.h"
-#include "offscreen.h"
+#include "platform/image.h"
+#include "platform/offscreen.h"
 #include "synth.h"
 #include "wav.h"
 

@@ -15,8 +15,9 @@ PACKER  ?= $(HOTLOOP)
 PACK_BASE_WIN32 := 0x400000
 PACK_BASE_WIN64 := 0x140000000
 
-PLAYER_SRC := $(addprefix engine/,gl.c hlmath.c mesh.c noise.c params.c physics.c sim.c font.c spline.c \
-              synth.c scene.c program.c demo.c project.c) $(SCENE_SRC)
+# what the release is made of (sources.mk): the engine's runtime, its frozen half, the scenes
+RELEASE_SRC := $(filter-out engine/shader.c engine/params_ini.c engine/song.c engine/diag.c engine/unpack.c,\
+               $(ENGINE_SRC)) $(PLAYER_SRC) $(SCENES_SRC)
 
 # --- Win32: i686, -Os, no C runtime (docs/export.md has what each flag saves)
 WIN_CC      ?= i686-w64-mingw32-gcc
@@ -33,7 +34,7 @@ WIN_LDFLAGS := -nostdlib -nostartfiles -Wl,-e,_entry -s -Wl,--gc-sections -Wl,--
                -Wl,--disable-reloc-section -Wl,--no-insert-timestamp -Wl,--disable-dynamicbase \
                -Xlinker --stack -Xlinker 0x200000,0x200000
 WIN_LIBS    := -lopengl32 -lwinmm -lgdi32 -luser32 -lkernel32 -lgcc
-WIN_OBJ     := $(patsubst %.c,$(RELEASE)/obj/win32/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
+WIN_OBJ     := $(patsubst %.c,$(RELEASE)/obj/win32/%.o,$(RELEASE_SRC) player/win32_main.c player/crt_win32.c)
 # the player is optimized whole at the link (one partition: one program, and the smallest):
 # functions of one file inline into another's, and the calls that remain, now local, pass
 # their arguments in registers. Measured: 2.2 KB smaller packed (docs/size.md). The objects
@@ -98,15 +99,18 @@ $(RELEASE)/demo.exe: $(RELEASE)/stub.win32.o $(RELEASE)/unpack.win32.o $(RELEASE
 	$(WIN_CC) $(WIN_CFLAGS) $(WIN_LDFLAGS) -Wl,-T,player/stub.ld -o $@ $(filter %.o,$^) -luser32 -lkernel32
 
 # --- Linux: the same frozen data and HL_PLAYER engine, drawn headless through EGL
-LINUX_OBJ := $(patsubst %.c,$(RELEASE)/obj/linux/%.o,$(PLAYER_SRC) player/linux_main.c) \
-             $(BUILD)/editor/offscreen_egl.o $(BUILD)/editor/image.o
+# with the platform files it needs (sources.mk), compiled here with the player's own flags
+LINUX_OBJ := $(patsubst %.c,$(RELEASE)/obj/linux/%.o,$(RELEASE_SRC) player/linux_main.c $(PLATFORM_PLAYER_SRC))
+LINUX_CFLAGS = $(CFLAGS) -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE)
 
 $(RELEASE)/obj/linux/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -c $< -o $@
+	$(CC) $(LINUX_CFLAGS) -c $< -o $@
+# the player's own entry point and its platform files see the platform's headers
+$(RELEASE)/obj/linux/player/%.o $(RELEASE)/obj/linux/editor/platform/%.o: LINUX_CFLAGS += -Ieditor
 
 $(RELEASE)/frozen.linux.o: $(RELEASE)/frozen.c engine/frozen.h
-	$(CC) $(CFLAGS) -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -c $< -o $@
+	$(CC) $(LINUX_CFLAGS) -c $< -o $@
 
 $(RELEASE)/demo: $(LINUX_OBJ) $(RELEASE)/frozen.linux.o
 	$(CC) $(LDFLAGS) -o $@ $^ -lEGL -lOpenGL -lm
@@ -117,7 +121,7 @@ players: $(RELEASE)/demo.exe $(RELEASE)/packed.win32.costs $(RELEASE)/demo
 # --- the same Win32 player for x86-64: for running the release under wine64 where the
 # kernel runs no 32-bit code (ia32_emulation=off); not the release itself
 WIN64_CC    ?= x86_64-w64-mingw32-gcc
-WIN64_OBJ   := $(patsubst %.c,$(RELEASE)/obj/win64/%.o,$(PLAYER_SRC) player/win32_main.c player/crt_win32.c)
+WIN64_OBJ   := $(patsubst %.c,$(RELEASE)/obj/win64/%.o,$(RELEASE_SRC) player/win32_main.c player/crt_win32.c)
 # x86-64: SSE2 and a 16-byte stack are its ABI
 WIN64_CFLAGS = $(filter-out -msse2 -mfpmath=sse -mpreferred-stack-boundary=2 -mtune=pentium4,$(WIN_CFLAGS))
 

@@ -1,5 +1,5 @@
 /* stub_win32: what demo.exe runs first. The player itself is packed inside (hotloop pack,
- * editor/pack.c), and its memory is the exe's first section, at the addresses the player was
+ * editor/export/pack.c), and its memory is the exe's first section, at the addresses the player was
  * linked for (player/stub.ld): this unpacks it there, lets it run as code, fills its import
  * table the way the Windows loader would, and enters it. */
 #define WIN32_LEAN_AND_MEAN

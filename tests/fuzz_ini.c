@@ -4,7 +4,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include "inifile.h"
+#include "live/inifile.h"
 #include "params.h"
 #include "project.h"
 

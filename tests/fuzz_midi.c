@@ -5,7 +5,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include "midi.h"
+#include "platform/midi.h"
 
 #define MAXEV 8192
 static midi_event whole[MAXEV];

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "diag.h"
-#include "minify.h"
+#include "export/minify.h"
 
 static void quiet(void *user, diag_level level, const char *line)
 {

@@ -15,9 +15,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cmocka.h>
-#include "controls.h"
+#include "controls/controls.h"
 #include "diag.h"
-#include "osc.h"
+#include "platform/osc.h"
 
 /* ---- the host: two scenes of parameters ---- */
 

@@ -8,9 +8,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <cmocka.h>
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "noise.h"
-#include "offscreen.h"
+#include "platform/offscreen.h"
 #include "program.h"
 
 #define N 64

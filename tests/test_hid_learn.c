@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
-#include "hid.h"
+#include "platform/hid.h"
 
 #define SIZE 12
 #define MAXR 256

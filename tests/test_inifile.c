@@ -10,8 +10,8 @@
 #include <string.h>
 #include <unistd.h>
 #include <cmocka.h>
-#include "fsio.h"
-#include "inifile.h"
+#include "platform/fsio.h"
+#include "live/inifile.h"
 
 static const char *const src =
     "; a scene\r\n"

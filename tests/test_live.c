@@ -14,9 +14,9 @@
 #include <string.h>
 #include <unistd.h>
 #include <cmocka.h>
-#include "fsio.h"
-#include "live.h"
-#include "offscreen.h"
+#include "platform/fsio.h"
+#include "live/live.h"
+#include "platform/offscreen.h"
 #include "sim.h"
 /* the physics scene's own state (physics_state), to look at its simulation: its source under
  * another name, so the library's scene is the one that runs */

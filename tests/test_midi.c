@@ -1,4 +1,4 @@
-/* test_midi: MIDI import (editor/midi_import.c). The test writes a small Standard MIDI File
+/* test_midi: MIDI import (editor/sound/midi_import.c). The test writes a small Standard MIDI File
  * byte by byte (format 1: a tempo track, a bass line, chords, drums), imports it, parses the
  * text, plays the arrangement out by hand and finds every MIDI note there, quantised to 16ths,
  * on the instrument its channel (or drum key) maps to. */
@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "midi_import.h"
+#include "sound/midi_import.h"
 #include "song.h"
 #include "diag.h"
 

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
-#include "midi.h"
+#include "platform/midi.h"
 
 #define MAXEV 4096
 static midi_event got[MAXEV];

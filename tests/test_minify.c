@@ -1,4 +1,4 @@
-/* test_minify: the GLSL minifier (editor/minify.c) on tricky GLSL, checked by
+/* test_minify: the GLSL minifier (editor/export/minify.c) on tricky GLSL, checked by
  * properties (values read back, names consistent, glslangValidator accepts the
  * result) and on every shader of the demo, whose sizes before and after it prints. */
 #include <stdarg.h>
@@ -13,8 +13,8 @@
 #include <unistd.h>
 
 #include "diag.h"
-#include "fsio.h"
-#include "minify.h"
+#include "platform/fsio.h"
+#include "export/minify.h"
 #include "shader.h"
 
 static int g_errors;

@@ -1,4 +1,4 @@
-/* test_pack: the exe packer (editor/pack.c) against the release's unpacker (engine/unpack.c):
+/* test_pack: the exe packer (editor/export/pack.c) against the release's unpacker (engine/unpack.c):
  * every input comes back byte for byte (the unpacker reading no byte past the packed data),
  * inputs with structure come out smaller, the context search finds what a
  * stride needs, the per-byte costs add up to the packed size,
@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pack.h"
+#include "export/pack.h"
 #include "unpack.h"
 
 static uint32_t rng = 12345;
@@ -103,13 +103,13 @@ static void test_text(void **state)
 {
     (void)state;
     /* the packer's own source: text with structure, like a shader */
-    FILE *f = fopen("editor/pack.c", "rb");
+    FILE *f = fopen("editor/export/pack.c", "rb");
     assert_non_null(f);
     static uint8_t buf[1 << 17];
     size_t n = fread(buf, 1, sizeof buf, f);
     fclose(f);
     size_t len = roundtrip(buf, n);
-    printf("  editor/pack.c: %zu -> %zu bytes\n", n, len);
+    printf("  editor/export/pack.c: %zu -> %zu bytes\n", n, len);
     assert_true(len < n / 3);
 }
 

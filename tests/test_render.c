@@ -11,9 +11,9 @@
 #include <string.h>
 #include <cmocka.h>
 #include "demo.h"
-#include "fsio.h"
-#include "image.h"
-#include "offscreen.h"
+#include "platform/fsio.h"
+#include "platform/image.h"
+#include "platform/offscreen.h"
 
 #define W 160
 #define H 90

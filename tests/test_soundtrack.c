@@ -1,4 +1,4 @@
-/* test_soundtrack: the editor's song in memory (editor/soundtrack.c). A reload in the
+/* test_soundtrack: the editor's song in memory (editor/sound/soundtrack.c). A reload in the
  * background gives the samples a plain load gives; a broken save is reported at once and
  * changes nothing; the old samples stay readable while the new ones render; a second save
  * drops the first render; freeing waits for a render in flight; the waveform's level table
@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #include "diag.h"
-#include "soundtrack.h"
+#include "sound/soundtrack.h"
 
 static char dir[64], path[96];
 static int errors;

@@ -17,7 +17,7 @@
 #include "synth.h"
 #include "diag.h"
 #include "hlmath.h"
-#include "inifile.h"
+#include "live/inifile.h"
 
 static song demo;
 static float *full;    /* the whole demo, rendered once */

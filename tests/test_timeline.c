@@ -5,7 +5,7 @@
 #include <stddef.h>
 #include <math.h>
 #include <cmocka.h>
-#include "timeline.h"
+#include "live/timeline.h"
 
 static project_scene scenes[3] = { { "a", 0, 10, 1 }, { "b", 10, 5, 2 }, { "c", 15, 20, 3 } };
 static project proj = { .name = "p", .scenes = scenes, .count = 3, .length = 35 };

@@ -5,7 +5,7 @@
 #include <stddef.h>
 #include <string.h>
 #include <cmocka.h>
-#include "undo.h"
+#include "live/undo.h"
 
 static undo_entry edit(int scene, int param, float before, float after)
 {

@@ -11,7 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cmocka.h>
-#include "watch.h"
+#include "platform/watch.h"
 
 static char dir[64];
 static char seen[16][512];

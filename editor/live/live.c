@@ -8,11 +8,11 @@
 #include <string.h>
 #include "clock.h"
 #include "diag.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "inifile.h"
 #include "live.h"
 #include "undo.h"
-#include "watch.h"
+#include "platform/watch.h"
 
 #define LIVE_DEBOUNCE_MS 300.0
 #define LIVE_MSG_MAX 64

@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "diag.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "inifile.h"
 
 #define MAX_TOK 64

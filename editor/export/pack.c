@@ -8,7 +8,7 @@
 #include <unistd.h>
 #include "pack.h"
 #include "unpack.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 
 const uint8_t pack_default_masks[UNPACK_MODELS] = UNPACK_MASKS;
 

@@ -4,9 +4,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "controls.h"
+#include "controls/controls.h"
 #include "panels.h"
-#include "soundtrack.h"
+#include "sound/soundtrack.h"
 
 #define COL_ACCENT UI_RGBA(242, 166, 77, 255)
 #define COL_TEXT UI_RGBA(220, 220, 228, 255)

@@ -7,20 +7,20 @@
 #include <stdlib.h>
 #include <string.h>
 #include "clock.h"
-#include "controls.h"
-#include "audio.h"
+#include "controls/controls.h"
+#include "sound/audio.h"
 #include "synth.h"
-#include "watch.h"
+#include "platform/watch.h"
 #include "diag.h"
 #include "edit.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "gl.h"
-#include "image.h"
-#include "live.h"
+#include "platform/image.h"
+#include "live/live.h"
 #include "panels.h"
-#include "timeline.h"
+#include "live/timeline.h"
 #include "ui.h"
-#include "window.h"
+#include "platform/window.h"
 
 /* above this a full-resolution frame cannot follow the mouse: scrub at half size */
 #define EDIT_SCRUB_MS 40.0

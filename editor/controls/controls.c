@@ -8,12 +8,12 @@
 #include <string.h>
 #include "controls.h"
 #include "diag.h"
-#include "fsio.h"
-#include "inifile.h"
-#include "live.h"
-#include "osc.h"
-#include "timeline.h"
-#include "watch.h"
+#include "platform/fsio.h"
+#include "live/inifile.h"
+#include "live/live.h"
+#include "platform/osc.h"
+#include "live/timeline.h"
+#include "platform/watch.h"
 
 #define LEARN_HOLD_MS 250.0     /* after learn starts: what moves now is noise, not the knob */
 #define LEARN_QUIET_MS 500.0    /* a HID sweep is over once the device has been still this long */

@@ -7,8 +7,8 @@
 #define HL_CONTROLS_H
 
 #include <stddef.h>
-#include "hid.h"
-#include "midi.h"
+#include "platform/hid.h"
+#include "platform/midi.h"
 #include "params.h"
 
 #define CONTROLS_MAX 256

@@ -3,7 +3,7 @@
  * while one knob moved, find the byte (or bits, or byte pair) that changed, how to read
  * it (signed, which byte first), and whether it is a position or an encoder's steps. */
 #include <string.h>
-#include "hid.h"
+#include "platform/hid.h"
 
 const char *hid_mode_name(hid_mode m)
 {

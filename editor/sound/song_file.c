@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "diag.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "song.h"
 
 int song_load_file(song *out, const char *path)

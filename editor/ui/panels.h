@@ -4,8 +4,8 @@
 #ifndef HL_PANELS_H
 #define HL_PANELS_H
 
-#include "live.h"
-#include "timeline.h"
+#include "live/live.h"
+#include "live/timeline.h"
 #include "ui.h"
 
 typedef struct panels {

@@ -8,7 +8,7 @@
 #include <string.h>
 #include "clock.h"
 #include "diag.h"
-#include "fsio.h"
+#include "platform/fsio.h"
 #include "soundtrack.h"
 #include "synth.h"
 #include "wav.h"

@@ -1,0 +1,33 @@
+# sources.mk: every component's files, written once. The Makefile builds a library of each,
+# player/player.mk builds the release from ENGINE_SRC, PLAYER_SRC and PLATFORM_PLAYER_SRC,
+# and the fuzzers link the libraries they need. `make -s -f sources.mk print-NAME` prints one.
+#
+# The layers, lowest first; a layer includes only the headers of the layers below it:
+#   engine/            the demo runtime the players link (its own include path, -Iengine)
+#   scenes/            the bundled demo's scenes (engine headers only)
+#   editor/text/       what reads what users write: the parsers, diagnostics, shader expansion
+#   editor/platform/   one file per backend (window, offscreen GL, watch, files, MIDI, HID, OSC)
+#   editor/live/, sound/, controls/, export/   the editor's subsystems
+#   editor/ui/         the window and its panels
+#   editor/main.c      the hotloop command
+
+# the runtime: in the editor and in both players
+ENGINE_SRC   := $(filter-out %_frozen.c %_files.c,$(wildcard engine/*.c))
+# the engine's release half: frozen data instead of files (one file per variant, as GLFW does)
+PLAYER_SRC   := $(wildcard engine/*_frozen.c)
+SCENES_SRC   := $(wildcard scenes/*.c)
+TEXT_SRC     := $(wildcard editor/text/*.c)
+PLATFORM_SRC := $(wildcard editor/platform/*.c)
+# the platform files the Linux player needs: a headless GL context and PNG output
+PLATFORM_PLAYER_SRC := editor/platform/offscreen_egl.c editor/platform/image.c
+LIVE_SRC     := $(wildcard editor/live/*.c)
+SOUND_SRC    := $(wildcard editor/sound/*.c)
+CONTROLS_SRC := $(wildcard editor/controls/*.c)
+EXPORT_SRC   := $(wildcard editor/export/*.c)
+UI_SRC       := $(wildcard editor/ui/*.c editor/ui/*.cpp)
+
+# the libraries, in link order (a library comes before those it calls)
+COMPONENTS   := ui export controls sound live text platform scenes engine
+
+print-%:
+	@echo $($*)
