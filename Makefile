@@ -72,7 +72,7 @@ $(BUILD)/%.o: %.cpp | $(DEPS_OK)
 	$(CXX) $(CXXFLAGS) $(UI_CFLAGS) -c $< -o $@
 
 define component_lib
-$(call lib_of,$(1)): $(call objs_of,$($(shell echo $(1) | tr a-z A-Z)_SRC))
+$(call lib_of,$(1)): $(call objs_of,$(or $($(shell echo $(1) | tr a-z A-Z)_LIB_SRC),$($(shell echo $(1) | tr a-z A-Z)_SRC)))
 	@mkdir -p $$(dir $$@)
 	@rm -f $$@
 	$$(AR) rcs $$@ $$^

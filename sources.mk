@@ -5,16 +5,21 @@
 # The layers, lowest first; a layer includes only the headers of the layers below it:
 #   engine/            the demo runtime the players link (its own include path, -Iengine)
 #   scenes/            the bundled demo's scenes (engine headers only)
-#   editor/text/       what reads what users write: the parsers, diagnostics, shader expansion
+#   editor/text/       what reads what users write: the parsers, diagnostics, shader expansion,
+#                      and the engine's editor half (a demo opened from files, kept live)
 #   editor/platform/   one file per backend (window, offscreen GL, watch, files, MIDI, HID, OSC)
 #   editor/live/, sound/, controls/, export/   the editor's subsystems
 #   editor/ui/         the window and its panels
 #   editor/main.c      the hotloop command
 
-# the runtime: in the editor and in both players
-ENGINE_SRC   := $(filter-out %_frozen.c %_files.c,$(wildcard engine/*.c))
-# the engine's release half: frozen data instead of files (one file per variant, as GLFW does)
-PLAYER_SRC   := $(wildcard engine/*_frozen.c)
+# the runtime: in the editor and in both players, in the release's link order (which lays
+# out its code). Opening a demo and building its programs have one file per variant, as
+# GLFW has per platform: *_frozen.c here for the release, *_files.c in editor/text.
+ENGINE_SRC   := $(addprefix engine/,gl.c hlmath.c mesh.c noise.c params.c physics.c sim.c font.c spline.c \
+                  synth.c scene.c program.c demo.c project.c)
+PLAYER_SRC   := engine/program_frozen.c engine/demo_frozen.c
+# the release's unpacker: demo.exe's stub links it, the packer shares its model
+UNPACK_SRC   := engine/unpack.c
 SCENES_SRC   := $(wildcard scenes/*.c)
 TEXT_SRC     := $(wildcard editor/text/*.c)
 PLATFORM_SRC := $(wildcard editor/platform/*.c)
@@ -25,6 +30,9 @@ SOUND_SRC    := $(wildcard editor/sound/*.c)
 CONTROLS_SRC := $(wildcard editor/controls/*.c)
 EXPORT_SRC   := $(wildcard editor/export/*.c)
 UI_SRC       := $(wildcard editor/ui/*.c editor/ui/*.cpp)
+
+# the engine's library for the editor: the runtime and the unpacker (the packer's tests)
+ENGINE_LIB_SRC := $(ENGINE_SRC) $(UNPACK_SRC)
 
 # the libraries, in link order (a library comes before those it calls)
 COMPONENTS   := ui export controls sound live text platform scenes engine

@@ -12,6 +12,7 @@
 #include "sound/soundtrack.h"
 #include "synth.h"
 #include "hlmath.h"
+#include "text/song_text.h"
 
 static double now_ms(void)
 {

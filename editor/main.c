@@ -15,9 +15,10 @@
 #include "sound/midi_import.h"
 #include "export/pack.h"
 #include "platform/offscreen.h"
-#include "shader.h"
+#include "text/shader.h"
 #include "sound/soundtrack.h"
 #include "synth.h"
+#include "text/project_ini.h"
 
 #define HL_VERSION "0.1.0"
 

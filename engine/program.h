@@ -6,7 +6,9 @@
 
 #include "gl.h"
 #include "params.h"
-#include "shader.h"
+#include "read.h"
+
+struct shader_src;
 
 typedef enum prog_stage { STAGE_VERTEX, STAGE_GEOMETRY, STAGE_FRAGMENT, STAGE_COUNT } prog_stage;
 
@@ -27,7 +29,8 @@ typedef enum std_uniform {
 typedef struct program {
     char path[STAGE_COUNT][256];  /* shader file per stage, "" when the stage is unused */
     GLuint id;                    /* last good program, 0 before the first success */
-    shader_src src[STAGE_COUNT];  /* sources of the last good build (their file lists drive reloads) */
+    struct shader_src *src[STAGE_COUNT]; /* the editor's: sources of the last good build (their
+                                         * file lists drive reloads); NULL in the release */
     GLint loc[U_COUNT];
     GLint *param_loc;             /* one per parameter of the bound set, -1 if not a uniform */
     int nparam;

@@ -25,10 +25,6 @@ typedef struct project {
     float length;        /* the sum of the scene lengths */
 } project;
 
-/* Parses a project file held in memory. *out is overwritten (not freed) with every good
- * line; each problem goes to diag naming path and line. Returns the number of errors. */
-int project_parse(project *out, const char *path, const char *text, size_t len);
-
 /* The scene playing at demo time t and, in *local_t (may be NULL), the time inside it.
  * t is clamped to the demo: before 0 is scene 0 at 0, from the end on the last scene at
  * its length. Returns -1 when there are no scenes. */

@@ -16,8 +16,7 @@ PACK_BASE_WIN32 := 0x400000
 PACK_BASE_WIN64 := 0x140000000
 
 # what the release is made of (sources.mk): the engine's runtime, its frozen half, the scenes
-RELEASE_SRC := $(filter-out engine/shader.c engine/params_ini.c engine/song.c engine/diag.c engine/unpack.c,\
-               $(ENGINE_SRC)) $(PLAYER_SRC) $(SCENES_SRC)
+RELEASE_SRC := $(ENGINE_SRC) $(PLAYER_SRC) $(SCENES_SRC)
 
 # --- Win32: i686, -Os, no C runtime (docs/export.md has what each flag saves)
 WIN_CC      ?= i686-w64-mingw32-gcc

@@ -7,6 +7,8 @@
 #include "live/inifile.h"
 #include "params.h"
 #include "project.h"
+#include "text/params_ini.h"
+#include "text/project_ini.h"
 
 static void quiet(void *user, diag_level level, const char *line) { (void)user, (void)level, (void)line; }
 

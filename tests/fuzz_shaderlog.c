@@ -4,7 +4,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include "shader.h"
+#include "text/shader.h"
 
 static const char *const files[][2] = {
     { "fz/a.frag", "#version 330 core\n#include \"b.glsl\"\nout vec4 o;\nvoid main() { o = vec4(f()); }\n" },

@@ -12,6 +12,7 @@
 #include "song.h"
 #include "synth.h"
 #include "diag.h"
+#include "text/song_text.h"
 
 static void quiet(void *user, diag_level level, const char *line)
 {

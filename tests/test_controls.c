@@ -18,6 +18,7 @@
 #include "controls/controls.h"
 #include "diag.h"
 #include "platform/osc.h"
+#include "text/params_ini.h"
 
 /* ---- the host: two scenes of parameters ---- */
 

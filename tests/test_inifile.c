@@ -12,6 +12,7 @@
 #include <cmocka.h>
 #include "platform/fsio.h"
 #include "live/inifile.h"
+#include "text/params_ini.h"
 
 static const char *const src =
     "; a scene\r\n"

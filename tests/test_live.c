@@ -22,6 +22,7 @@
  * another name, so the library's scene is the one that runs */
 #define scene_physics scene_physics_layout
 #include "../scenes/physics.c"
+#include "text/params_ini.h"
 #undef scene_physics
 
 #define W 64

@@ -15,6 +15,7 @@
 #include "sound/midi_import.h"
 #include "song.h"
 #include "diag.h"
+#include "text/song_text.h"
 
 /* ---- a tiny SMF writer ---- */
 

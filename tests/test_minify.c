@@ -15,7 +15,7 @@
 #include "diag.h"
 #include "platform/fsio.h"
 #include "export/minify.h"
-#include "shader.h"
+#include "text/shader.h"
 
 static int g_errors;
 static char g_last[512];

@@ -14,6 +14,7 @@
 #include "params.h"
 
 #include "tests/lib/diag_msgs.h"
+#include "text/params_ini.h"
 
 /* 1-based line of the first line of text that starts with needle, found without the parser */
 static int line_of(const char *text, const char *needle)

@@ -13,6 +13,7 @@
 #include "project.h"
 
 #include "tests/lib/diag_msgs.h"
+#include "text/project_ini.h"
 
 static int parse_str(project *p, const char *path, const char *text)
 {

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "shader.h"
+#include "text/shader.h"
 
 /* ---- in-memory files ---- */
 

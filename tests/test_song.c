@@ -15,6 +15,7 @@
 #include "synth.h"
 #include "diag.h"
 #include "hlmath.h"
+#include "text/song_text.h"
 
 #define MAX_MSGS 128
 static char msgs[MAX_MSGS][600];

@@ -18,6 +18,7 @@
 #include "diag.h"
 #include "hlmath.h"
 #include "live/inifile.h"
+#include "text/song_text.h"
 
 static song demo;
 static float *full;    /* the whole demo, rendered once */

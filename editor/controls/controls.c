@@ -14,6 +14,7 @@
 #include "platform/osc.h"
 #include "live/timeline.h"
 #include "platform/watch.h"
+#include "text/params_ini.h"
 
 #define LEARN_HOLD_MS 250.0     /* after learn starts: what moves now is noise, not the knob */
 #define LEARN_QUIET_MS 500.0    /* a HID sweep is over once the device has been still this long */

@@ -19,8 +19,11 @@
 #include "platform/offscreen.h"
 #include "pack.h"
 #include "unpack.h"
-#include "shader.h"
+#include "text/shader.h"
 #include "song.h"
+#include "text/params_ini.h"
+#include "text/project_ini.h"
+#include "text/song_text.h"
 
 #define MAX_SHADERS 64
 #define CHECKS_PER_SCENE 2

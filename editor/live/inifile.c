@@ -12,6 +12,7 @@
 #include "diag.h"
 #include "platform/fsio.h"
 #include "inifile.h"
+#include "text/params_ini.h"
 
 #define MAX_TOK 64
 

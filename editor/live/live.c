@@ -13,6 +13,7 @@
 #include "live.h"
 #include "undo.h"
 #include "platform/watch.h"
+#include "text/demo_files.h"
 
 #define LIVE_DEBOUNCE_MS 300.0
 #define LIVE_MSG_MAX 64

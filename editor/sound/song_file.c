@@ -5,6 +5,7 @@
 #include "diag.h"
 #include "platform/fsio.h"
 #include "song.h"
+#include "text/song_text.h"
 
 int song_load_file(song *out, const char *path)
 {

@@ -12,6 +12,7 @@
 #include "soundtrack.h"
 #include "synth.h"
 #include "wav.h"
+#include "text/song_text.h"
 
 /* the level table of frames samples (malloc'd, *n entries), or NULL when out of memory:
  * each entry's RMS over both channels in dB, -60 to 0 as 0 to 255 */

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <ini.h>
 #include "hlmath.h"
-#include "params.h"
+#include "params_ini.h"
 
 #define SCAN_MAX_ERRORS 50 /* a binary file would otherwise print one error per line */
 #define SCAN_LINE_MAX 250   /* longest line handed on, whatever inih's buffer (value copies fit 256) */

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "song.h"
+#include "song_text.h"
 #include "synth.h"
 #include "diag.h"
 #include "hlmath.h"

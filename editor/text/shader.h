@@ -6,10 +6,8 @@
 
 #include <stddef.h>
 #include "diag.h"
+#include "read.h"
 
-/* The host reads files: returns a malloc'd, NUL-terminated buffer (length in *len)
- * or NULL if the file is missing. The engine frees it. */
-typedef char *(*hl_read_fn)(void *user, const char *path, size_t *len);
 
 #define SHADER_INCLUDE_DEPTH_MAX 16
 /* Mesa reports source string 0 for semantic errors whatever #line said, so the

@@ -1,0 +1,263 @@
+/* demo_files: the editor opens a demo from the project's files (project.ini, each scene's
+ * .ini and shaders) and keeps it live: a changed file is applied in place, the last good
+ * state kept on errors. The release opens its frozen data instead (engine/demo_frozen.c). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "clock.h"
+#include "demo_internal.h"
+#include "diag.h"
+#include "demo_files.h"
+#include "params_ini.h"
+#include "project_ini.h"
+
+static char *read_text(demo *dm, const char *path, size_t *len)
+{
+    char *text = dm->read(dm->read_user, path, len);
+    if (!text)
+        diag_error(path, 0, "cannot read file");
+    return text;
+}
+
+static void join(char *out, size_t n, const char *root, const char *rel)
+{
+    /* paths are bounded by the 256-byte fields they land in; a longer one is cut */
+    int k = snprintf(out, n, "%s%s", root, root[0] ? "/" : "");
+    if (k >= 0 && (size_t)k < n)
+        snprintf(out + k, n - (size_t)k, "%s", rel);
+}
+
+static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
+{
+    c->def = scene_find(ps->name);
+    c->name = c->def ? c->def->name : ps->name;
+    c->start = ps->start;
+    c->length = ps->length;
+    c->width = dm->width;
+    c->height = dm->height;
+    c->root = dm->root;
+    c->read = dm->read;
+    c->read_user = dm->read_user;
+    c->empty_vao = dm->empty_vao;
+    char rel[128];
+    snprintf(rel, sizeof rel, "scenes/%s.ini", ps->name);
+    join(c->ini_path, sizeof c->ini_path, dm->root, rel);
+    if (!c->def) {
+        char project_path[256];
+        join(project_path, sizeof project_path, dm->root, "project.ini");
+        diag_error(project_path, ps->line, "no scene named '%s' is compiled into this build", ps->name);
+        return -1;
+    }
+    size_t len;
+    char *text = read_text(dm, c->ini_path, &len);
+    if (!text)
+        return -1;
+    int errors = params_parse_ini(&c->params, c->ini_path, text, len);
+    free(text);
+    if (errors)
+        return -1;
+    c->state = calloc(1, c->def->state_size ? c->def->state_size : 1);
+    if (!c->state)
+        return -1;
+    return c->def->init ? c->def->init(c) : 0;
+}
+
+demo *demo_open(const demo_desc *d)
+{
+    demo *dm = calloc(1, sizeof *dm);
+    if (!dm)
+        return NULL;
+    snprintf(dm->root, sizeof dm->root, "%s", d->root && strcmp(d->root, ".") ? d->root : "");
+    dm->read = d->read;
+    dm->read_user = d->read_user;
+    dm->width = d->width > 0 ? d->width : 640;
+    dm->height = d->height > 0 ? d->height : 360;
+
+    char path[256];
+    join(path, sizeof path, dm->root, "project.ini");
+    size_t len;
+    char *text = read_text(dm, path, &len);
+    if (!text)
+        goto fail;
+    int errors = project_parse(&dm->proj, path, text, len);
+    free(text);
+    if (errors)
+        goto fail;
+
+    gl.GenVertexArrays(1, &dm->empty_vao);
+    join(dm->fade.path[STAGE_VERTEX], sizeof dm->fade.path[0], dm->root, "shaders/fullscreen.vert");
+    join(dm->fade.path[STAGE_FRAGMENT], sizeof dm->fade.path[0], dm->root, "shaders/fade.frag");
+    int failed = program_build(&dm->fade, dm->read, dm->read_user) != 0;
+
+    dm->scenes = calloc((size_t)dm->proj.count, sizeof *dm->scenes);
+    if (!dm->scenes)
+        goto fail;
+    dm->count = dm->proj.count;
+    /* open every scene even after a failure, so one run reports every problem */
+    for (int i = 0; i < dm->count; i++)
+        failed |= open_scene(dm, &dm->scenes[i], &dm->proj.scenes[i]) != 0;
+    if (failed)
+        goto fail;
+    return dm;
+fail:
+    demo_close(dm);
+    return NULL;
+}
+
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && !strcmp(s + n - k, suffix);
+}
+
+int demo_uses_file(const demo *dm, const char *path)
+{
+    for (int i = 0; i < dm->count; i++)
+        for (int p = 0; p < dm->scenes[i].nprogs; p++)
+            if (program_uses_file(&dm->scenes[i].progs[p], path))
+                return 1;
+    return program_uses_file(&dm->fade, path);
+}
+
+static int rebuild(demo *dm, program *p, const param_set *ps, const char *path, demo_reload *r)
+{
+    /* a program whose last build failed may have failed on this very file: retry it too */
+    if (p->id && !program_uses_file(p, path))
+        return 0;
+    if (program_build(p, dm->read, dm->read_user)) {
+        r->programs_failed++;
+        return -1;
+    }
+    if (ps)
+        program_bind_params(p, ps);
+    r->programs_rebuilt++;
+    return 0;
+}
+
+/* copy every parameter of `fresh` into `cur` by name; parameters only in `cur` stay */
+static int merge_params(param_set *cur, const param_set *fresh)
+{
+    for (int i = 0; i < fresh->count; i++) {
+        const param *src = &fresh->items[i];
+        int k = params_find(cur, src->name);
+        param *dst = k >= 0 ? &cur->items[k] : params_add(cur, src->name, src->type);
+        if (!dst)
+            return -1;
+        track_key *keys = NULL;
+        if (src->nkeys > 0) {
+            keys = malloc(sizeof *keys * (size_t)src->nkeys);
+            if (!keys)
+                return -1;
+            memcpy(keys, src->keys, sizeof *keys * (size_t)src->nkeys);
+        }
+        free(dst->keys);
+        *dst = *src;
+        dst->keys = keys;
+    }
+    return 0;
+}
+
+/* an empty or binary file (one caught half written, a wrong file saved over it): nothing in
+ * it can be trusted, so it applies nothing */
+static int unusable_text(const char *text, size_t len)
+{
+    int blank = 1;
+    for (size_t i = 0; i < len; i++) {
+        unsigned char ch = (unsigned char)text[i];
+        if (ch == 0 || (ch < 32 && ch != '\t' && ch != '\n' && ch != '\r' && ch != '\v' && ch != '\f') || ch == 127)
+            return 1;
+        if (ch > 32)
+            blank = 0;
+    }
+    return blank;
+}
+
+/* Every good line applies; a parameter whose line is broken is absent from the fresh set,
+ * so the merge by name keeps its last good value. */
+static void reload_params(demo *dm, scene_ctx *c, demo_reload *r)
+{
+    size_t len = 0;
+    char *text = read_text(dm, c->ini_path, &len);
+    param_set fresh = { 0 };
+    int unusable = !text || unusable_text(text, len);
+    int errors = unusable ? 1 : params_parse_ini(&fresh, c->ini_path, text, len);
+    if (text && unusable)
+        params_parse_ini(&fresh, c->ini_path, text, len); /* for its messages only */
+    free(text);
+    if (unusable || fresh.count == 0 || merge_params(&c->params, &fresh)) {
+        diag_report(DIAG_NOTE, c->ini_path, 0, 0, "not applied: the last good parameters stay");
+        r->params_failed++;
+    } else {
+        if (errors) {
+            diag_report(DIAG_NOTE, c->ini_path, 0, 0, "the other lines applied; the parameters of the lines "
+                                                      "with errors keep their last good values");
+            r->params_failed++;
+        }
+        for (int p = 0; p < c->nprogs; p++)
+            program_bind_params(&c->progs[p], &c->params);
+        if (c->def->changed)
+            c->def->changed(c);
+        r->params_reloaded++;
+    }
+    params_free(&fresh);
+}
+
+static void reload_project(demo *dm, const char *path, demo_reload *r)
+{
+    size_t len;
+    char *text = read_text(dm, path, &len);
+    project fresh = { 0 };
+    int errors = text ? project_parse(&fresh, path, text, len) : 1;
+    free(text);
+    if (errors) {
+        r->project_failed++;
+    } else if (fresh.count != dm->count) {
+        r->reopen = 1;
+    } else {
+        for (int i = 0; i < fresh.count; i++)
+            if (strcmp(fresh.scenes[i].name, dm->proj.scenes[i].name))
+                r->reopen = 1;
+        if (!r->reopen) {
+            project_free(&dm->proj);
+            dm->proj = fresh;
+            memset(&fresh, 0, sizeof fresh);
+            for (int i = 0; i < dm->count; i++) {
+                dm->scenes[i].start = dm->proj.scenes[i].start;
+                dm->scenes[i].length = dm->proj.scenes[i].length;
+            }
+            r->project_reloaded++;
+        }
+    }
+    project_free(&fresh);
+}
+
+int demo_file_changed(demo *dm, const char *path, demo_reload *out)
+{
+    demo_reload r = { 0 };
+    double t0 = clock_ms();
+    int ours = 0;
+    char project_path[256];
+    join(project_path, sizeof project_path, dm->root, "project.ini");
+    if (!strcmp(path, project_path)) {
+        reload_project(dm, path, &r);
+        ours = 1;
+    } else if (ends_with(path, ".ini")) {
+        for (int i = 0; i < dm->count; i++)
+            if (!strcmp(dm->scenes[i].ini_path, path)) {
+                reload_params(dm, &dm->scenes[i], &r);
+                ours = 1;
+            }
+    } else if (ends_with(path, ".glsl") || ends_with(path, ".vert") || ends_with(path, ".frag") ||
+               ends_with(path, ".geom")) {
+        for (int i = 0; i < dm->count; i++)
+            for (int p = 0; p < dm->scenes[i].nprogs; p++)
+                rebuild(dm, &dm->scenes[i].progs[p], &dm->scenes[i].params, path, &r);
+        rebuild(dm, &dm->fade, NULL, path, &r);
+        ours = r.programs_rebuilt + r.programs_failed > 0;
+    }
+    r.ms = clock_ms() - t0;
+    if (out)
+        *out = r;
+    return ours;
+}

@@ -1,0 +1,151 @@
+/* program_files: the editor builds programs from shader files: #include expanded
+ * (shader.c), compiled and linked into a new program that replaces the last good one only
+ * on success, compiler logs reported as path:line:col through diag. The editor's names
+ * map (engine/names.h) lives here too. The release builds from frozen pieces instead
+ * (engine/program_frozen.c). */
+#include <stdlib.h>
+#include <string.h>
+#include "clock.h"
+#include "diag.h"
+#include "names.h"
+#include "program_internal.h"
+#include "shader.h"
+
+static const char *const stage_name[STAGE_COUNT] = { "vertex", "geometry", "fragment" };
+
+static const char *(*name_map)(void *user, const char *name);
+static void *name_user;
+
+void hl_name_map(const char *(*map)(void *user, const char *name), void *user)
+{
+    name_map = map;
+    name_user = user;
+}
+
+const char *hl_name(const char *name)
+{
+    const char *n = name_map ? name_map(name_user, name) : NULL;
+    return n ? n : name;
+}
+
+static char *info_log(GLuint obj, int is_program)
+{
+    GLint len = 0;
+    if (is_program)
+        gl.GetProgramiv(obj, GL_INFO_LOG_LENGTH, &len);
+    else
+        gl.GetShaderiv(obj, GL_INFO_LOG_LENGTH, &len);
+    char *log = malloc((size_t)(len > 1 ? len : 1) + 1);
+    if (!log)
+        return NULL;
+    log[0] = 0;
+    if (len > 1) {
+        if (is_program)
+            gl.GetProgramInfoLog(obj, len, NULL, log);
+        else
+            gl.GetShaderInfoLog(obj, len, NULL, log);
+    }
+    return log;
+}
+
+int program_build(program *p, hl_read_fn read, void *user)
+{
+    double t0 = clock_ms();
+    shader_src src[STAGE_COUNT];
+    GLuint sh[STAGE_COUNT] = { 0 };
+    GLuint prog = 0;
+    int ok = 1;
+    memset(src, 0, sizeof src);
+
+    for (int s = 0; s < STAGE_COUNT && ok; s++) {
+        if (!p->path[s][0])
+            continue;
+        if (shader_expand(&src[s], p->path[s], program_prelude[s], read, user)) {
+            ok = 0;
+            break;
+        }
+        sh[s] = gl.CreateShader(program_stage_type[s]);
+        const char *text = src[s].text;
+        gl.ShaderSource(sh[s], 1, &text, NULL);
+        gl.CompileShader(sh[s]);
+        GLint status = 0;
+        gl.GetShaderiv(sh[s], GL_COMPILE_STATUS, &status);
+        if (!status) {
+            char *log = info_log(sh[s], 0);
+            shader_report_log(&src[s], log ? log : "", stage_name[s]);
+            free(log);
+            ok = 0;
+        }
+    }
+    if (ok) {
+        prog = gl.CreateProgram();
+        for (int a = 0; a < PROGRAM_ATTR_COUNT; a++)
+            gl.BindAttribLocation(prog, (GLuint)a, hl_name(program_attrs[a]));
+        for (int s = 0; s < STAGE_COUNT; s++)
+            if (sh[s])
+                gl.AttachShader(prog, sh[s]);
+        gl.LinkProgram(prog);
+        GLint status = 0;
+        gl.GetProgramiv(prog, GL_LINK_STATUS, &status);
+        if (!status) {
+            char *log = info_log(prog, 1);
+            diag_report(DIAG_ERROR, p->path[STAGE_FRAGMENT][0] ? p->path[STAGE_FRAGMENT] : p->path[STAGE_VERTEX],
+                        0, 0, "link failed: %s", log ? log : "");
+            free(log);
+            gl.DeleteProgram(prog);
+            prog = 0;
+            ok = 0;
+        }
+    }
+    for (int s = 0; s < STAGE_COUNT; s++)
+        if (sh[s])
+            gl.DeleteShader(sh[s]);
+    p->build_ms = clock_ms() - t0;
+    shader_src *kept[STAGE_COUNT] = { 0 };
+    for (int s = 0; s < STAGE_COUNT && ok; s++)
+        if (p->path[s][0] && !(kept[s] = malloc(sizeof *kept[s])))
+            ok = 0;
+    if (!ok) {
+        for (int s = 0; s < STAGE_COUNT; s++) {
+            shader_src_free(&src[s]);
+            free(kept[s]);
+        }
+        if (prog)
+            gl.DeleteProgram(prog);
+        return -1;
+    }
+    /* swap: the new program replaces the last good one */
+    if (p->id)
+        gl.DeleteProgram(p->id);
+    p->id = prog;
+    program_drop_sources(p);
+    for (int s = 0; s < STAGE_COUNT; s++) {
+        if (kept[s])
+            *kept[s] = src[s];
+        p->src[s] = kept[s];
+    }
+    for (int u = 0; u < U_COUNT; u++)
+        p->loc[u] = gl.GetUniformLocation(prog, hl_name(program_std_names[u]));
+    free(p->param_loc);
+    p->param_loc = NULL;
+    p->nparam = 0;
+    return 0;
+}
+
+int program_uses_file(const program *p, const char *path)
+{
+    for (int s = 0; s < STAGE_COUNT; s++)
+        if (p->src[s] && shader_src_uses(p->src[s], path))
+            return 1;
+    return 0;
+}
+
+void program_drop_sources(program *p)
+{
+    for (int s = 0; s < STAGE_COUNT; s++) {
+        if (p->src[s])
+            shader_src_free(p->src[s]);
+        free(p->src[s]);
+        p->src[s] = NULL;
+    }
+}
