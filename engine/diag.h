@@ -9,7 +9,9 @@
 #define HL_PRINTF(f, a)
 #endif
 
-typedef enum diag_level { DIAG_NONE, DIAG_ERROR, DIAG_WARNING, DIAG_NOTE, DIAG_LEVEL_COUNT } diag_level;
+/* DIAG_INFO: what the user should see that is not a problem (progress, results, what a
+ * reload did); printed as "file: message", or the message alone without a file */
+typedef enum diag_level { DIAG_NONE, DIAG_ERROR, DIAG_WARNING, DIAG_NOTE, DIAG_INFO, DIAG_LEVEL_COUNT } diag_level;
 
 #ifdef HL_PLAYER
 /* The release says nothing: every report compiles away, its text included. */
@@ -19,6 +21,8 @@ static inline void diag_report(diag_level level, const char *file, int line, int
     (void)level, (void)file, (void)line, (void)col, (void)fmt;
 }
 #define diag_error(file, line, ...) diag_report(DIAG_ERROR, file, line, 0, __VA_ARGS__)
+#define diag_warning(file, line, ...) diag_report(DIAG_WARNING, file, line, 0, __VA_ARGS__)
+#define diag_info(...) diag_report(DIAG_INFO, NULL, 0, 0, __VA_ARGS__)
 static inline int diag_error_count(void) { return 0; }
 #else
 /* Where messages go: the host installs a sink (stderr, the editor's panel, a test
@@ -29,9 +33,13 @@ void diag_set_sink(diag_sink sink, void *user);
  * that wants to show messages while something else owns the sink. */
 void diag_set_observer(diag_sink observer, void *user);
 
-/* line <= 0 or col <= 0 are left out of the prefix; file NULL prints "hotloop". */
+/* line <= 0 or col <= 0 are left out of the prefix; file NULL prints "hotloop" (DIAG_INFO:
+ * nothing). */
 void diag_report(diag_level level, const char *file, int line, int col, const char *fmt, ...) HL_PRINTF(5, 6);
 #define diag_error(file, line, ...) diag_report(DIAG_ERROR, file, line, 0, __VA_ARGS__)
+#define diag_warning(file, line, ...) diag_report(DIAG_WARNING, file, line, 0, __VA_ARGS__)
+/* a line of progress or a result, to stderr and the Messages panel alike */
+#define diag_info(...) diag_report(DIAG_INFO, NULL, 0, 0, __VA_ARGS__)
 
 /* errors reported since start (tests and exit codes read it) */
 int diag_error_count(void);

@@ -24,6 +24,7 @@
 #include "text/params_ini.h"
 #include "text/project_ini.h"
 #include "text/song_text.h"
+#include "text/path.h"
 
 #define MAX_SHADERS 64
 #define CHECKS_PER_SCENE 2
@@ -155,17 +156,10 @@ static int freeze_params(exporter *x, ex_buf *b, const param_set *ps, const char
     return err ? -1 : 0;
 }
 
-static void join(char *out, size_t n, const char *root, const char *rel)
-{
-    int k = snprintf(out, n, "%s%s", root, root[0] ? "/" : "");
-    if (k >= 0 && (size_t)k < n)
-        snprintf(out + k, n - (size_t)k, "%s", rel);
-}
-
 static int read_project(exporter *x)
 {
     char path[PATH_MAX + 64];
-    join(path, sizeof path, x->root, "project.ini");
+    path_join(path, sizeof path, x->root, "project.ini");
     size_t len;
     char *text = fsio_read(NULL, path, &len);
     if (!text) {
@@ -183,7 +177,7 @@ static int read_project(exporter *x)
     for (int i = 0; i < x->proj.count; i++) {
         char rel[128];
         snprintf(rel, sizeof rel, "scenes/%s.ini", x->proj.scenes[i].name);
-        join(path, sizeof path, x->root, rel);
+        path_join(path, sizeof path, x->root, rel);
         text = fsio_read(NULL, path, &len);
         if (!text) {
             diag_error(path, 0, "cannot read file");
@@ -195,7 +189,7 @@ static int read_project(exporter *x)
             return -1;
     }
     if (x->proj.song[0]) {
-        join(path, sizeof path, x->root, x->proj.song);
+        path_join(path, sizeof path, x->root, x->proj.song);
         song *s = malloc(sizeof *s);
         if (!s || song_load_file(s, path)) {
             free(s);
@@ -216,7 +210,7 @@ static int read_project(exporter *x)
 static int add_shader(exporter *x, int stage, const char *path)
 {
     char prefix[PATH_MAX + 16];
-    join(prefix, sizeof prefix, x->root, "shaders/");
+    path_join(prefix, sizeof prefix, x->root, "shaders/");
     size_t k = strlen(prefix);
     if (strncmp(path, prefix, k)) {
         diag_error(path, 0, "the export takes shaders from %s only", prefix);
@@ -244,9 +238,9 @@ static int add_shader(exporter *x, int stage, const char *path)
 static int collect_shaders(exporter *x, demo *dm)
 {
     char path[PATH_MAX + 64];
-    join(path, sizeof path, x->root, "shaders/fullscreen.vert"); /* the fade (engine/demo.c) */
+    path_join(path, sizeof path, x->root, "shaders/fullscreen.vert"); /* the fade (engine/demo.c) */
     int err = add_shader(x, STAGE_VERTEX, path);
-    join(path, sizeof path, x->root, "shaders/fade.frag");
+    path_join(path, sizeof path, x->root, "shaders/fade.frag");
     err |= add_shader(x, STAGE_FRAGMENT, path);
     for (int i = 0; i < demo_scene_count(dm); i++) {
         const scene_ctx *c = demo_scene(dm, i);
@@ -581,7 +575,7 @@ static int freeze_names(exporter *x)
     for (int i = 0; i < x->proj.count; i++) {
         char rel[128], path[PATH_MAX + 64];
         snprintf(rel, sizeof rel, "scenes/%s.ini", x->proj.scenes[i].name);
-        join(path, sizeof path, x->root, rel);
+        path_join(path, sizeof path, x->root, rel);
         if (freeze_params(x, &x->params[i], &x->ps[i], path))
             return -1;
     }
@@ -1168,7 +1162,7 @@ int export_run(const export_opts *o)
     if (out[0] == '/')
         snprintf(x->out, sizeof x->out, "%s", out);
     else
-        join(x->out, sizeof x->out, cwd, out);
+        path_join(x->out, sizeof x->out, cwd, out);
 
     step(x, "reading %s: project, parameters and tracks, song", o->project);
     if (read_project(x))

@@ -14,6 +14,7 @@
 #include "undo.h"
 #include "platform/watch.h"
 #include "text/demo_files.h"
+#include "text/path.h"
 
 #define LIVE_DEBOUNCE_MS 300.0
 #define LIVE_MSG_MAX 64
@@ -95,11 +96,6 @@ demo *live_demo(live *lv) { return lv->dm; }
 
 /* ---- opening ---- */
 
-static void join(char *out, size_t n, const char *root, const char *rel)
-{
-    snprintf(out, n, "%s%s%s", root, root[0] ? "/" : "", rel);
-}
-
 static void stamp_scene(live *lv, int i)
 {
     scene_ctx *c = demo_scene(lv->dm, i);
@@ -168,9 +164,9 @@ live *live_open(const char *root, int width, int height)
     if (lv->w) {
         char dir[300];
         watch_add_dir_only(lv->w, lv->root);
-        join(dir, sizeof dir, lv->root, "shaders");
+        path_join(dir, sizeof dir, lv->root, "shaders");
         watch_add_dir(lv->w, dir);
-        join(dir, sizeof dir, lv->root, "scenes");
+        path_join(dir, sizeof dir, lv->root, "scenes");
         watch_add_dir(lv->w, dir);
     } else {
         diag_report(DIAG_WARNING, NULL, 0, 0, "files are not watched: edits on disk are not reloaded");

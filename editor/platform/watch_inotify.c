@@ -15,6 +15,7 @@
 #include <unistd.h>
 #include "fsio.h"
 #include "watch.h"
+#include "text/path.h"
 
 #define WATCH_MASK (IN_CLOSE_WRITE | IN_MOVED_TO | IN_MOVED_FROM | IN_CREATE | IN_DELETE | IN_DELETE_SELF | \
                     IN_MOVE_SELF | IN_ONLYDIR)
@@ -53,18 +54,6 @@ static uint64_t fnv1a(const void *data, size_t len)
 }
 
 /* dir + "/" + name ("" is the current directory); a path too long is cut */
-static void join(char *out, size_t n, const char *dir, const char *name)
-{
-    size_t a = strlen(dir), b = strlen(name), k = 0;
-    for (size_t i = 0; i < a && k + 1 < n; i++)
-        out[k++] = dir[i];
-    if (a && k + 1 < n)
-        out[k++] = '/';
-    for (size_t i = 0; i < b && k + 1 < n; i++)
-        out[k++] = name[i];
-    out[k] = '\0';
-}
-
 /* editors' and our own scratch files: written and renamed or removed at once */
 static int is_scratch(const char *name)
 {
@@ -179,7 +168,7 @@ static int add_dir(watch *w, const char *dir, int recursive, int queue_files)
     while ((de = readdir(dh))) {
         if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, "..") || is_scratch(de->d_name))
             continue;
-        join(path, sizeof path, dir, de->d_name);
+        path_join(path, sizeof path, dir, de->d_name);
         struct stat st;
         if (stat(path[0] ? path : ".", &st))
             continue;
@@ -243,7 +232,7 @@ static void drain(watch *w)
             if (!d || ev->len == 0 || !ev->name[0])
                 continue;
             char path[WATCH_PATH_MAX];
-            join(path, sizeof path, d->path, ev->name);
+            path_join(path, sizeof path, d->path, ev->name);
             if (ev->mask & IN_ISDIR) {
                 if ((ev->mask & (IN_CREATE | IN_MOVED_TO)) && d->recursive && !is_scratch(ev->name)) {
                     int recursive = d->recursive; /* add_dir may move d */
@@ -275,7 +264,7 @@ static void rescan(watch *w)
         while ((de = readdir(dh))) {
             char path[WATCH_PATH_MAX];
             struct stat st;
-            join(path, sizeof path, dir, de->d_name);
+            path_join(path, sizeof path, dir, de->d_name);
             if (!is_scratch(de->d_name) && !stat(path, &st) && S_ISREG(st.st_mode))
                 add_pending(w, path);
         }

@@ -10,6 +10,7 @@
 #include "demo_files.h"
 #include "params_ini.h"
 #include "project_ini.h"
+#include "path.h"
 
 static char *read_text(demo *dm, const char *path, size_t *len)
 {
@@ -17,14 +18,6 @@ static char *read_text(demo *dm, const char *path, size_t *len)
     if (!text)
         diag_error(path, 0, "cannot read file");
     return text;
-}
-
-static void join(char *out, size_t n, const char *root, const char *rel)
-{
-    /* paths are bounded by the 256-byte fields they land in; a longer one is cut */
-    int k = snprintf(out, n, "%s%s", root, root[0] ? "/" : "");
-    if (k >= 0 && (size_t)k < n)
-        snprintf(out + k, n - (size_t)k, "%s", rel);
 }
 
 static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
@@ -41,10 +34,10 @@ static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
     c->empty_vao = dm->empty_vao;
     char rel[128];
     snprintf(rel, sizeof rel, "scenes/%s.ini", ps->name);
-    join(c->ini_path, sizeof c->ini_path, dm->root, rel);
+    path_join(c->ini_path, sizeof c->ini_path, dm->root, rel);
     if (!c->def) {
         char project_path[256];
-        join(project_path, sizeof project_path, dm->root, "project.ini");
+        path_join(project_path, sizeof project_path, dm->root, "project.ini");
         diag_error(project_path, ps->line, "no scene named '%s' is compiled into this build", ps->name);
         return -1;
     }
@@ -74,7 +67,7 @@ demo *demo_open(const demo_desc *d)
     dm->height = d->height > 0 ? d->height : 360;
 
     char path[256];
-    join(path, sizeof path, dm->root, "project.ini");
+    path_join(path, sizeof path, dm->root, "project.ini");
     size_t len;
     char *text = read_text(dm, path, &len);
     if (!text)
@@ -85,8 +78,8 @@ demo *demo_open(const demo_desc *d)
         goto fail;
 
     gl.GenVertexArrays(1, &dm->empty_vao);
-    join(dm->fade.path[STAGE_VERTEX], sizeof dm->fade.path[0], dm->root, "shaders/fullscreen.vert");
-    join(dm->fade.path[STAGE_FRAGMENT], sizeof dm->fade.path[0], dm->root, "shaders/fade.frag");
+    path_join(dm->fade.path[STAGE_VERTEX], sizeof dm->fade.path[0], dm->root, "shaders/fullscreen.vert");
+    path_join(dm->fade.path[STAGE_FRAGMENT], sizeof dm->fade.path[0], dm->root, "shaders/fade.frag");
     int failed = program_build(&dm->fade, dm->read, dm->read_user) != 0;
 
     dm->scenes = calloc((size_t)dm->proj.count, sizeof *dm->scenes);
@@ -238,7 +231,7 @@ int demo_file_changed(demo *dm, const char *path, demo_reload *out)
     double t0 = clock_ms();
     int ours = 0;
     char project_path[256];
-    join(project_path, sizeof project_path, dm->root, "project.ini");
+    path_join(project_path, sizeof project_path, dm->root, "project.ini");
     if (!strcmp(path, project_path)) {
         reload_project(dm, path, &r);
         ours = 1;

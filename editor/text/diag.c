@@ -1,5 +1,5 @@
-/* diag: formats gcc-style messages and hands them to the host's sink. */
-#ifndef HL_PLAYER /* the release has no messages (diag.h) */
+/* diag: formats gcc-style messages and hands them to the host's sink. The release has
+ * none (engine/diag.h compiles them away). */
 #include <stdarg.h>
 #include <stdio.h>
 #include "diag.h"
@@ -33,10 +33,12 @@ int diag_error_count(void) { return g_errors; }
 
 void diag_report(diag_level level, const char *file, int line, int col, const char *fmt, ...)
 {
-    static const char *names[DIAG_LEVEL_COUNT] = { "error", "error", "warning", "note" };
+    static const char *names[DIAG_LEVEL_COUNT] = { "error", "error", "warning", "note", "" };
     char buf[1024];
     int n;
-    if (line > 0 && col > 0)
+    if (level == DIAG_INFO && !file)
+        n = 0; /* progress and results: the message alone */
+    else if (line > 0 && col > 0)
         n = snprintf(buf, sizeof buf, "%s:%d:%d: ", file ? file : "hotloop", line, col);
     else if (line > 0)
         n = snprintf(buf, sizeof buf, "%s:%d: ", file ? file : "hotloop", line);
@@ -44,9 +46,11 @@ void diag_report(diag_level level, const char *file, int line, int col, const ch
         n = snprintf(buf, sizeof buf, "%s: ", file ? file : "hotloop");
     if (n < 0 || n >= (int)sizeof buf)
         n = 0;
-    int m = snprintf(buf + n, sizeof buf - (size_t)n, "%s: ", names[level < DIAG_LEVEL_COUNT ? level : 0]);
-    if (m > 0 && n + m < (int)sizeof buf)
-        n += m;
+    if (level != DIAG_INFO) {
+        int m = snprintf(buf + n, sizeof buf - (size_t)n, "%s: ", names[level < DIAG_LEVEL_COUNT ? level : 0]);
+        if (m > 0 && n + m < (int)sizeof buf)
+            n += m;
+    }
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(buf + n, sizeof buf - (size_t)n, fmt, ap);
@@ -57,4 +61,3 @@ void diag_report(diag_level level, const char *file, int line, int col, const ch
     if (g_observer)
         g_observer(g_observer_user, level, buf);
 }
-#endif /* HL_PLAYER */
