@@ -1,6 +1,7 @@
-/* minify: a GLSL 3.30 minifier for the export. A lexer, a light declaration pass
- * (globals, struct and block members, layout qualifiers), name-based renaming and a
- * printer that puts spaces only where two tokens would otherwise merge. */
+/* minify: a GLSL 3.30 minifier for the export. On the tokens of the shared lexer
+ * (editor/text/glsl.c): a light declaration pass (globals, struct and block members,
+ * layout qualifiers), name-based renaming and a printer that puts spaces only where two
+ * tokens would otherwise merge. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +9,7 @@
 
 #include "diag.h"
 #include "minify.h"
+#include "text/glsl.h"
 
 /* ---- strings and a string table ---- */
 
@@ -114,291 +116,6 @@ static void st_free(stab *t)
 
 static int st_has(const stab *t, const char *s) { return st_find(t, s, strlen(s)) != NULL; }
 
-/* ---- GLSL words that never change ---- */
-
-/* GLSL 3.30 keywords, types and reserved words, plus later versions' keywords so a
- * short name never becomes one */
-static const char *const glsl_words =
-    " attribute const uniform varying layout centroid flat smooth noperspective break continue do for"
-    " while switch case default if else in out inout float int void bool true false invariant discard"
-    " return mat2 mat3 mat4 mat2x2 mat2x3 mat2x4 mat3x2 mat3x3 mat3x4 mat4x2 mat4x3 mat4x4 vec2 vec3"
-    " vec4 ivec2 ivec3 ivec4 bvec2 bvec3 bvec4 uint uvec2 uvec3 uvec4 lowp mediump highp precision"
-    " sampler1D sampler2D sampler3D samplerCube sampler1DShadow sampler2DShadow samplerCubeShadow"
-    " sampler1DArray sampler2DArray sampler1DArrayShadow sampler2DArrayShadow isampler1D isampler2D"
-    " isampler3D isamplerCube isampler1DArray isampler2DArray usampler1D usampler2D usampler3D"
-    " usamplerCube usampler1DArray usampler2DArray sampler2DRect sampler2DRectShadow isampler2DRect"
-    " usampler2DRect samplerBuffer isamplerBuffer usamplerBuffer sampler2DMS isampler2DMS usampler2DMS"
-    " sampler2DMSArray isampler2DMSArray usampler2DMSArray struct"
-    /* reserved */
-    " common partition active asm class union enum typedef template this packed goto inline noinline"
-    " volatile public static extern external interface long short double half fixed unsigned superp"
-    " input output hvec2 hvec3 hvec4 dvec2 dvec3 dvec4 fvec2 fvec3 fvec4 sampler3DRect filter image1D"
-    " image2D image3D imageCube iimage1D iimage2D iimage3D iimageCube uimage1D uimage2D uimage3D"
-    " uimageCube image1DArray image2DArray iimage1DArray iimage2DArray uimage1DArray uimage2DArray"
-    " image1DShadow image2DShadow image1DArrayShadow image2DArrayShadow imageBuffer iimageBuffer"
-    " uimageBuffer sizeof cast namespace using row_major"
-    /* later versions */
-    " patch sample subroutine buffer shared coherent restrict readonly writeonly atomic_uint precise"
-    " dmat2 dmat3 dmat4 dmat2x2 dmat2x3 dmat2x4 dmat3x2 dmat3x3 dmat3x4 dmat4x2 dmat4x3 dmat4x4"
-    " samplerCubeArray samplerCubeArrayShadow isamplerCubeArray usamplerCubeArray image2DRect"
-    " iimage2DRect uimage2DRect imageCubeArray iimageCubeArray uimageCubeArray image2DMS iimage2DMS"
-    " uimage2DMS image2DMSArray iimage2DMSArray uimage2DMSArray resource"
-    /* layout qualifier names (also kept by position inside layout(...)) */
-    " location index origin_upper_left pixel_center_integer points lines lines_adjacency triangles"
-    " triangles_adjacency line_strip triangle_strip max_vertices invocations std140 column_major binding"
-    " offset component"
-    /* built-in functions */
-    " radians degrees sin cos tan asin acos atan sinh cosh tanh asinh acosh atanh pow exp log exp2 log2"
-    " sqrt inversesqrt abs sign floor trunc round roundEven ceil fract mod modf min max clamp mix step"
-    " smoothstep isnan isinf floatBitsToInt floatBitsToUint intBitsToFloat uintBitsToFloat length"
-    " distance dot cross normalize ftransform faceforward reflect refract matrixCompMult outerProduct"
-    " transpose determinant inverse lessThan lessThanEqual greaterThan greaterThanEqual equal notEqual"
-    " any all not textureSize texture textureProj textureLod textureOffset texelFetch texelFetchOffset"
-    " textureProjOffset textureLodOffset textureProjLod textureProjLodOffset textureGrad"
-    " textureGradOffset textureProjGrad textureProjGradOffset texture1D texture1DProj texture1DLod"
-    " texture1DProjLod texture2D texture2DProj texture2DLod texture2DProjLod texture3D texture3DProj"
-    " texture3DLod texture3DProjLod textureCube textureCubeLod shadow1D shadow2D shadow1DProj"
-    " shadow2DProj shadow1DLod shadow2DLod shadow1DProjLod shadow2DProjLod dFdx dFdy fwidth noise1"
-    " noise2 noise3 noise4 EmitVertex EndPrimitive"
-    /* later versions' built-ins */
-    " fma frexp ldexp packUnorm2x16 packSnorm2x16 packUnorm4x8 packSnorm4x8 unpackUnorm2x16"
-    " unpackSnorm2x16 unpackUnorm4x8 unpackSnorm4x8 packDouble2x32 unpackDouble2x32 packHalf2x16"
-    " unpackHalf2x16 uaddCarry usubBorrow umulExtended imulExtended bitfieldExtract bitfieldInsert"
-    " bitfieldReverse bitCount findLSB findMSB textureQueryLod textureQueryLevels textureSamples"
-    " textureGather textureGatherOffset textureGatherOffsets interpolateAtCentroid interpolateAtSample"
-    " interpolateAtOffset EmitStreamVertex EndStreamPrimitive barrier memoryBarrier"
-    " memoryBarrierAtomicCounter memoryBarrierBuffer memoryBarrierShared memoryBarrierImage"
-    " groupMemoryBarrier imageLoad imageStore imageSize imageSamples imageAtomicAdd imageAtomicMin"
-    " imageAtomicMax imageAtomicAnd imageAtomicOr imageAtomicXor imageAtomicExchange"
-    " imageAtomicCompSwap atomicAdd atomicMin atomicMax atomicAnd atomicOr atomicXor atomicExchange"
-    " atomicCompSwap atomicCounter atomicCounterIncrement atomicCounterDecrement dFdxFine dFdyFine"
-    " dFdxCoarse dFdyCoarse fwidthFine fwidthCoarse ";
-
-static int is_glsl_word(const char *s, size_t n)
-{
-    if (n >= 3 && (strncmp(s, "gl_", 3) == 0 || strncmp(s, "GL_", 3) == 0))
-        return 1;
-    for (size_t i = 0; i + 1 < n; i++)
-        if (s[i] == '_' && s[i + 1] == '_')
-            return 1; /* reserved for the implementation (__LINE__, __VERSION__) */
-    char key[64];
-    if (n + 2 >= sizeof key)
-        return 0;
-    key[0] = ' ';
-    memcpy(key + 1, s, n);
-    key[n + 1] = ' ';
-    key[n + 2] = 0;
-    return strstr(glsl_words, key) != NULL;
-}
-
-/* ---- lexer ---- */
-
-enum { T_IDENT = 1, T_NUM, T_OP, T_PP, T_PPEND, T_STR, T_OTHER };
-
-typedef struct tok {
-    const char *s;
-    int len;
-    int kind;
-    int line, col;
-    int space;     /* whitespace or a comment before it */
-    int pp;        /* inside a preprocessor line */
-    int keep;      /* stays as written whatever its name: after '.', inside layout(...) */
-} tok;
-
-typedef struct lexer {
-    tok *t;
-    int n, cap;
-    const char *path;
-} lexer;
-
-static const char *const ops3[] = { "<<=", ">>=", NULL };
-static const char *const ops2[] = { "++", "--", "&&", "||", "^^", "<<", ">>", "<=", ">=", "==", "!=",
-                                    "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "##", NULL };
-static const char ops1[] = "()[]{}.,;+-*/%&|^!~=<>?:#";
-
-static int op_len(const char *s, size_t avail)
-{
-    for (int i = 0; avail >= 3 && ops3[i]; i++)
-        if (memcmp(s, ops3[i], 3) == 0)
-            return 3;
-    for (int i = 0; avail >= 2 && ops2[i]; i++)
-        if (memcmp(s, ops2[i], 2) == 0)
-            return 2;
-    return avail >= 1 && s[0] && strchr(ops1, s[0]) ? 1 : 0;
-}
-
-static int is_alpha(int c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
-static int is_digit(int c) { return c >= '0' && c <= '9'; }
-static int is_alnum(int c) { return is_alpha(c) || is_digit(c); }
-static int is_xdigit(int c) { return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
-
-/* length of the number at s (s[0] is a digit, or '.' then a digit), 0 if malformed */
-static size_t num_len(const char *s, size_t n)
-{
-    size_t i = 0;
-    if (n >= 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
-        i = 2;
-        while (i < n && is_xdigit(s[i]))
-            i++;
-        if (i == 2)
-            return 0;
-        if (i < n && (s[i] == 'u' || s[i] == 'U'))
-            i++;
-    } else {
-        int flt = 0;
-        while (i < n && is_digit(s[i]))
-            i++;
-        if (i < n && s[i] == '.') {
-            flt = 1;
-            i++;
-            while (i < n && is_digit(s[i]))
-                i++;
-        }
-        if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-            flt = 1;
-            i++;
-            if (i < n && (s[i] == '+' || s[i] == '-'))
-                i++;
-            if (i >= n || !is_digit(s[i]))
-                return 0;
-            while (i < n && is_digit(s[i]))
-                i++;
-        }
-        if (i < n && (s[i] == 'f' || s[i] == 'F') && flt)
-            i++;
-        else if (i + 1 < n && flt && (s[i] == 'l' || s[i] == 'L') && (s[i + 1] == 'f' || s[i + 1] == 'F'))
-            i += 2;
-        else if (i < n && (s[i] == 'u' || s[i] == 'U') && !flt)
-            i++;
-    }
-    if (i < n && (is_alnum(s[i]) || s[i] == '.'))
-        return 0;
-    return i;
-}
-
-static int lex_push(lexer *L, int kind, const char *s, size_t len, int line, int col, int space, int pp)
-{
-    if (L->n == L->cap) {
-        int cap = L->cap ? L->cap * 2 : 1024;
-        tok *t = realloc(L->t, (size_t)cap * sizeof *t);
-        if (!t)
-            return -1;
-        L->t = t;
-        L->cap = cap;
-    }
-    L->t[L->n++] = (tok){ s, (int)len, kind, line, col, space, pp, 0 };
-    return 0;
-}
-
-static int lex(lexer *L, const char *s, size_t n)
-{
-    const char *path = L->path ? L->path : "<glsl>";
-    size_t i = 0, bol = 0;
-    int line = 1, space = 0, in_pp = 0, line_start = 1;
-    while (i < n) {
-        char c = s[i];
-        int col = (int)(i - bol) + 1;
-        if (c == '\n') {
-            if (in_pp && lex_push(L, T_PPEND, s + i, 0, line, col, 0, 1))
-                return -1;
-            in_pp = 0;
-            line_start = 1;
-            space = 1;
-            line++;
-            bol = ++i;
-            continue;
-        }
-        if (c == '\\' && (i + 1 < n && (s[i + 1] == '\n' || (s[i + 1] == '\r' && i + 2 < n && s[i + 2] == '\n')))) {
-            i += s[i + 1] == '\n' ? 2 : 3;
-            line++;
-            bol = i;
-            space = 1;
-            continue;
-        }
-        if (c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f') {
-            space = 1;
-            i++;
-            continue;
-        }
-        if (c == '/' && i + 1 < n && s[i + 1] == '/') {
-            while (i < n && s[i] != '\n')
-                i++;
-            space = 1;
-            continue;
-        }
-        if (c == '/' && i + 1 < n && s[i + 1] == '*') {
-            size_t j = i + 2;
-            while (j + 1 < n && !(s[j] == '*' && s[j + 1] == '/')) {
-                if (s[j] == '\n') {
-                    line++;
-                    bol = j + 1;
-                }
-                j++;
-            }
-            if (j + 1 >= n) {
-                diag_report(DIAG_ERROR, path, line, col, "unterminated comment");
-                return -1;
-            }
-            i = j + 2;
-            space = 1;
-            continue;
-        }
-        int kind = 0;
-        size_t len = 0;
-        if (c == '#' && line_start && !in_pp) {
-            kind = T_PP;
-            len = 1;
-            in_pp = 1;
-        } else if (is_alpha(c)) {
-            kind = T_IDENT;
-            len = 1;
-            while (i + len < n && is_alnum(s[i + len]))
-                len++;
-        } else if (is_digit(c) || (c == '.' && i + 1 < n && is_digit(s[i + 1]))) {
-            kind = T_NUM;
-            len = num_len(s + i, n - i);
-            if (!len) {
-                diag_report(DIAG_ERROR, path, line, col, "malformed number");
-                return -1;
-            }
-        } else if (c == '"' && in_pp) {
-            len = 1;
-            while (i + len < n && s[i + len] != '"' && (uint8_t)s[i + len] >= ' ' && s[i + len] != 127)
-                len++;
-            if (i + len >= n || s[i + len] != '"') {
-                diag_report(DIAG_ERROR, path, line, col, "unterminated string");
-                return -1;
-            }
-            kind = T_STR;
-            len++;
-        } else if ((len = (size_t)op_len(s + i, n - i)) != 0 && (c != '#' || in_pp)) {
-            kind = T_OP;
-        } else if (in_pp && c > ' ' && c < 127) {
-            kind = T_OTHER;
-            len = 1;
-        } else {
-            if (c > ' ' && c < 127)
-                diag_report(DIAG_ERROR, path, line, col, "unexpected character '%c'", c);
-            else
-                diag_report(DIAG_ERROR, path, line, col, "unexpected byte 0x%02x", (unsigned)(uint8_t)c);
-            return -1;
-        }
-        if (lex_push(L, kind, s + i, len, line, col, space, in_pp))
-            return -1;
-        i += len;
-        space = 0;
-        line_start = 0;
-    }
-    if (in_pp && lex_push(L, T_PPEND, s + n, 0, line, (int)(n - bol) + 1, 0, 1))
-        return -1;
-    return 0;
-}
-
-static int tok_is(const tok *t, const char *s)
-{
-    return (int)strlen(s) == t->len && memcmp(t->s, s, (size_t)t->len) == 0;
-}
-
 /* ---- numbers ---- */
 
 /* the shortest spelling of digits d (no leading or trailing zeros, nd of them)
@@ -432,7 +149,7 @@ static int float_digits(const char *s, int n, char *d, int dcap, int *nd, long *
 {
     int k = 0, i = 0, seen = 0;
     long exp10 = 0;
-    for (; i < n && (is_digit(s[i]) || s[i] == '.'); i++) {
+    for (; i < n && (glsl_is_digit(s[i]) || s[i] == '.'); i++) {
         if (s[i] == '.') {
             seen = 1;
             continue;
@@ -454,7 +171,7 @@ static int float_digits(const char *s, int n, char *d, int dcap, int *nd, long *
         if (s[i] == '+' || s[i] == '-')
             neg = s[i++] == '-';
         long x = 0;
-        for (; i < n && is_digit(s[i]); i++) {
+        for (; i < n && glsl_is_digit(s[i]); i++) {
             x = x * 10 + (s[i] - '0');
             if (x > 100000)
                 return -1;
@@ -473,7 +190,7 @@ static int float_digits(const char *s, int n, char *d, int dcap, int *nd, long *
 /* The shortest literal of the same type and value, written into out; 0 when the
  * text should stay. Floats: the exact decimal value respelt, or fewer digits when
  * they read back as the same double and the same float. */
-static int shorten_number(const tok *t, char *out, size_t cap)
+static int shorten_number(const glsl_tok *t, char *out, size_t cap)
 {
     const char *s = t->s;
     int n = t->len;
@@ -560,26 +277,27 @@ enum {
 };
 
 typedef struct shader {
-    lexer L;
+    glsl_lexer L;  /* a token's mark: 1 when it stays as written whatever its name (after '.',
+                    * inside layout(...)) */
     int *code;     /* indices of the tokens outside preprocessor lines */
     int ncode;
     stab names;    /* every identifier: kind = bit mask of 1 << C_*, count = renamable uses */
     int nfragout;
 } shader;
 
-static void mark(shader *sh, const tok *t, int cls)
+static void mark(shader *sh, const glsl_tok *t, int cls)
 {
     sent *e = st_get(&sh->names, t->s, (size_t)t->len);
     if (e)
         e->kind |= 1 << cls;
 }
 
-static const tok *ctok(const shader *sh, int i) { return i >= 0 && i < sh->ncode ? &sh->L.t[sh->code[i]] : NULL; }
+static const glsl_tok *ctok(const shader *sh, int i) { return i >= 0 && i < sh->ncode ? &sh->L.t[sh->code[i]] : NULL; }
 
 static int cis(const shader *sh, int i, const char *s)
 {
-    const tok *t = ctok(sh, i);
-    return t && tok_is(t, s);
+    const glsl_tok *t = ctok(sh, i);
+    return t && glsl_tok_is(t, s);
 }
 
 /* marks the declarator names of the declaration code[a..b) (no ';'), skipping
@@ -588,25 +306,25 @@ static void declarators(shader *sh, int a, int b, int cls)
 {
     int depth = 0, last = -1, init = 0;
     for (int i = a; i <= b; i++) {
-        const tok *t = i < b ? ctok(sh, i) : NULL;
-        if (t && t->kind == T_OP && (tok_is(t, "(") || tok_is(t, "[") || tok_is(t, "{"))) {
+        const glsl_tok *t = i < b ? ctok(sh, i) : NULL;
+        if (t && t->kind == GLSL_OP && (glsl_tok_is(t, "(") || glsl_tok_is(t, "[") || glsl_tok_is(t, "{"))) {
             depth++;
             continue;
         }
-        if (t && t->kind == T_OP && (tok_is(t, ")") || tok_is(t, "]") || tok_is(t, "}"))) {
+        if (t && t->kind == GLSL_OP && (glsl_tok_is(t, ")") || glsl_tok_is(t, "]") || glsl_tok_is(t, "}"))) {
             depth--;
             continue;
         }
         if (depth > 0)
             continue;
-        if (!t || tok_is(t, ",") || (tok_is(t, "=") && !init)) {
+        if (!t || glsl_tok_is(t, ",") || (glsl_tok_is(t, "=") && !init)) {
             if (last >= 0 && !init)
                 mark(sh, ctok(sh, last), cls);
             last = -1;
-            init = t && tok_is(t, "=");
+            init = t && glsl_tok_is(t, "=");
             continue;
         }
-        if (t->kind == T_IDENT && !init && !t->keep && !is_glsl_word(t->s, (size_t)t->len))
+        if (t->kind == GLSL_IDENT && !init && !t->mark && !glsl_is_word(t->s, (size_t)t->len))
             last = i;
     }
 }
@@ -616,18 +334,18 @@ static int members(shader *sh, int open)
 {
     int i = open + 1, start = i, depth = 0;
     for (; i < sh->ncode; i++) {
-        const tok *t = ctok(sh, i);
-        if (t->kind != T_OP)
+        const glsl_tok *t = ctok(sh, i);
+        if (t->kind != GLSL_OP)
             continue;
-        if (tok_is(t, "{") || tok_is(t, "(") || tok_is(t, "["))
+        if (glsl_tok_is(t, "{") || glsl_tok_is(t, "(") || glsl_tok_is(t, "["))
             depth++;
-        else if (tok_is(t, ")") || tok_is(t, "]"))
+        else if (glsl_tok_is(t, ")") || glsl_tok_is(t, "]"))
             depth--;
-        else if (tok_is(t, "}")) {
+        else if (glsl_tok_is(t, "}")) {
             if (depth == 0)
                 break;
             depth--;
-        } else if (tok_is(t, ";") && depth == 0) {
+        } else if (glsl_tok_is(t, ";") && depth == 0) {
             declarators(sh, start, i, C_MEMBER);
             start = i + 1;
         }
@@ -640,20 +358,20 @@ static int qualifier_class(const shader *sh, int a, int b, minify_stage stage, i
     int depth = 0;
     *io = 0;
     for (int i = a; i < b; i++) {
-        const tok *t = ctok(sh, i);
-        if (tok_is(t, "(")) depth++;
-        else if (tok_is(t, ")")) depth--;
-        if (depth || t->kind != T_IDENT)
+        const glsl_tok *t = ctok(sh, i);
+        if (glsl_tok_is(t, "(")) depth++;
+        else if (glsl_tok_is(t, ")")) depth--;
+        if (depth || t->kind != GLSL_IDENT)
             continue;
-        if (tok_is(t, "uniform"))
+        if (glsl_tok_is(t, "uniform"))
             return C_UNIFORM;
-        if (tok_is(t, "attribute"))
+        if (glsl_tok_is(t, "attribute"))
             return C_ATTRIB;
-        if (tok_is(t, "varying"))
+        if (glsl_tok_is(t, "varying"))
             return C_VARYING;
-        if (tok_is(t, "buffer"))
+        if (glsl_tok_is(t, "buffer"))
             return C_INOUT;
-        int in = tok_is(t, "in"), out = tok_is(t, "out");
+        int in = glsl_tok_is(t, "in"), out = glsl_tok_is(t, "out");
         if (!in && !out)
             continue;
         *io = 1;
@@ -670,33 +388,33 @@ static int qualifier_class(const shader *sh, int a, int b, minify_stage stage, i
 
 static void analyse(shader *sh, minify_stage stage)
 {
-    tok *T = sh->L.t;
+    glsl_tok *T = sh->L.t;
     /* positional keeps: fields after '.', names inside layout(...) */
     for (int i = 0; i < sh->ncode; i++) {
-        tok *t = &T[sh->code[i]];
-        if (t->kind == T_IDENT && i > 0 && cis(sh, i - 1, "."))
-            t->keep = 1;
-        if (tok_is(t, "layout") && cis(sh, i + 1, "(")) {
+        glsl_tok *t = &T[sh->code[i]];
+        if (t->kind == GLSL_IDENT && i > 0 && cis(sh, i - 1, "."))
+            t->mark = 1;
+        if (glsl_tok_is(t, "layout") && cis(sh, i + 1, "(")) {
             int depth = 0;
             for (int j = i + 1; j < sh->ncode; j++) {
-                tok *u = &T[sh->code[j]];
-                if (tok_is(u, "(")) depth++;
-                else if (tok_is(u, ")") && --depth == 0)
+                glsl_tok *u = &T[sh->code[j]];
+                if (glsl_tok_is(u, "(")) depth++;
+                else if (glsl_tok_is(u, ")") && --depth == 0)
                     break;
-                if (u->kind == T_IDENT)
-                    u->keep = 1;
+                if (u->kind == GLSL_IDENT)
+                    u->mark = 1;
             }
         }
     }
     /* structs anywhere, functions, global declarations and blocks */
     int depth = 0, start = 0;
     for (int i = 0; i < sh->ncode; i++) {
-        const tok *t = ctok(sh, i);
-        if (t->kind == T_IDENT && !t->keep && cis(sh, i + 1, "(") && !is_glsl_word(t->s, (size_t)t->len))
+        const glsl_tok *t = ctok(sh, i);
+        if (t->kind == GLSL_IDENT && !t->mark && cis(sh, i + 1, "(") && !glsl_is_word(t->s, (size_t)t->len))
             mark(sh, t, C_FUNC);
-        if (tok_is(t, "struct")) {
+        if (glsl_tok_is(t, "struct")) {
             int j = i + 1;
-            if (ctok(sh, j) && ctok(sh, j)->kind == T_IDENT) {
+            if (ctok(sh, j) && ctok(sh, j)->kind == GLSL_IDENT) {
                 mark(sh, ctok(sh, j), C_TYPE);
                 j++;
             }
@@ -708,29 +426,29 @@ static void analyse(shader *sh, minify_stage stage)
             }
             continue;
         }
-        if (t->kind != T_OP)
+        if (t->kind != GLSL_OP)
             continue;
-        if (tok_is(t, "{")) {
+        if (glsl_tok_is(t, "{")) {
             int io;
             if (depth == 0 && qualifier_class(sh, start, i, stage, &io) != C_NONE) {
                 /* an interface block: its name and members must match across stages */
-                if (i > start && ctok(sh, i - 1)->kind == T_IDENT)
+                if (i > start && ctok(sh, i - 1)->kind == GLSL_IDENT)
                     mark(sh, ctok(sh, i - 1), C_BLOCK);
                 i = members(sh, i);
                 start = i + 1;
                 continue;
             }
             depth++;
-        } else if (tok_is(t, "}")) {
+        } else if (glsl_tok_is(t, "}")) {
             if (depth > 0 && --depth == 0)
                 start = i + 1;
-        } else if (tok_is(t, ";") && depth == 0) {
+        } else if (glsl_tok_is(t, ";") && depth == 0) {
             int io, cls = qualifier_class(sh, start, i, stage, &io);
             if (cls != C_NONE) {
                 if (cls == C_FRAGOUT) {
                     sh->nfragout++;
                     for (int j = start; j < i; j++)
-                        sh->nfragout += tok_is(ctok(sh, j), ",");
+                        sh->nfragout += glsl_tok_is(ctok(sh, j), ",");
                 }
                 declarators(sh, start, i, cls);
             }
@@ -739,8 +457,8 @@ static void analyse(shader *sh, minify_stage stage)
     }
     /* uses: every occurrence a rename would touch */
     for (int i = 0; i < sh->L.n; i++) {
-        const tok *t = &T[i];
-        if (t->kind != T_IDENT || t->keep || is_glsl_word(t->s, (size_t)t->len))
+        const glsl_tok *t = &T[i];
+        if (t->kind != GLSL_IDENT || t->mark || glsl_is_word(t->s, (size_t)t->len))
             continue;
         sent *e = st_get(&sh->names, t->s, (size_t)t->len);
         if (!e)
@@ -755,9 +473,11 @@ static void analyse(shader *sh, minify_stage stage)
 static int shader_load(shader *sh, const char *src, size_t len, minify_stage stage, const char *path)
 {
     memset(sh, 0, sizeof *sh);
-    sh->L.path = path;
-    if (lex(&sh->L, src, len))
+    if (glsl_lex(&sh->L, src, len)) {
+        if (sh->L.err[0])
+            diag_report(DIAG_ERROR, path ? path : "<glsl>", sh->L.err_line, sh->L.err_col, "%s", sh->L.err);
         return -1;
+    }
     sh->code = malloc(((size_t)sh->L.n + 1) * sizeof *sh->code);
     if (!sh->code)
         return -1;
@@ -806,7 +526,7 @@ void minify_names_free(minify_names *n)
 
 void minify_names_add(minify_names *n, const char *name, int kind, int uses)
 {
-    if (n->assigned || is_glsl_word(name, strlen(name)))
+    if (n->assigned || glsl_is_word(name, strlen(name)))
         return;
     sent *e = st_get(&n->e, name, strlen(name));
     if (e) {
@@ -880,7 +600,7 @@ static void next_free_name(long *k, char *out, name_taken_fn taken, void *user)
 {
     for (;; (*k)++) {
         short_name(*k, out);
-        if (!is_glsl_word(out, strlen(out)) && !taken(user, out)) {
+        if (!glsl_is_word(out, strlen(out)) && !taken(user, out)) {
             (*k)++;
             return;
         }
@@ -970,13 +690,13 @@ static int need_space(const char *a, int akind, const char *b, int bkind)
     if (!a || !*a)
         return 0;
     char la = a[strlen(a) - 1], fb = b[0];
-    if (akind == T_STR || bkind == T_STR || akind == T_OTHER || bkind == T_OTHER)
+    if (akind == GLSL_STR || bkind == GLSL_STR || akind == GLSL_OTHER || bkind == GLSL_OTHER)
         return 1;
-    if ((akind == T_IDENT || akind == T_NUM) && (is_alnum(fb) || (akind == T_NUM && fb == '.')))
+    if ((akind == GLSL_IDENT || akind == GLSL_NUM) && (glsl_ident_char(fb) || (akind == GLSL_NUM && fb == '.')))
         return 1;
-    if (akind == T_OP && la == '.' && (is_digit(fb)))
+    if (akind == GLSL_OP && la == '.' && (glsl_is_digit(fb)))
         return 1;
-    if (akind == T_OP && bkind == T_OP) {
+    if (akind == GLSL_OP && bkind == GLSL_OP) {
         if (la == '/' && (fb == '/' || fb == '*'))
             return 1;
         char buf[8];
@@ -985,7 +705,7 @@ static int need_space(const char *a, int akind, const char *b, int bkind)
         snprintf(buf, sizeof buf, "%s%s", a + al - tail, b);
         /* does an operator longer than a's tail start inside the joined text? */
         for (size_t i = 0; i < tail; i++) {
-            int l = op_len(buf + i, strlen(buf + i));
+            int l = glsl_op_len(buf + i, strlen(buf + i));
             if ((size_t)l > tail - i)
                 return 1;
         }
@@ -1090,17 +810,17 @@ char *minify_glsl(const char *src, size_t len, const minify_opts *o, size_t *out
     if (sb_put(&out, "", 0))
         goto done;
     for (int i = 0; i < sh.L.n; i++) {
-        const tok *t = &sh.L.t[i];
-        if (t->kind == T_PP) {
+        const glsl_tok *t = &sh.L.t[i];
+        if (t->kind == GLSL_PP) {
             pp_index = 0;
             define = 0;
             skip_line = 0;
-            const tok *d = i + 1 < sh.L.n ? &sh.L.t[i + 1] : NULL;
-            if (d && d->kind == T_PPEND)
+            const glsl_tok *d = i + 1 < sh.L.n ? &sh.L.t[i + 1] : NULL;
+            if (d && d->kind == GLSL_PPEND)
                 skip_line = 1; /* a lone '#' does nothing */
-            if (d && o->strip_line_directives && tok_is(d, "line"))
+            if (d && o->strip_line_directives && glsl_tok_is(d, "line"))
                 skip_line = 1;
-            if (d && tok_is(d, "define"))
+            if (d && glsl_tok_is(d, "define"))
                 define = 1;
             if (skip_line)
                 continue;
@@ -1111,7 +831,7 @@ char *minify_glsl(const char *src, size_t len, const minify_opts *o, size_t *out
             prev = NULL;
             continue;
         }
-        if (t->kind == T_PPEND) {
+        if (t->kind == GLSL_PPEND) {
             if (!skip_line && sb_put(&out, "\n", 1))
                 goto done;
             skip_line = 0;
@@ -1136,16 +856,16 @@ char *minify_glsl(const char *src, size_t len, const minify_opts *o, size_t *out
         }
         memcpy(text, t->s, (size_t)t->len);
         text[t->len] = 0;
-        if (t->kind == T_IDENT && !t->keep && !t->pp) {
+        if (t->kind == GLSL_IDENT && !t->mark && !t->pp) {
             const sent *e = st_find(&sh.names, t->s, (size_t)t->len);
             if (e && e->val)
                 s = e->val;
-        } else if (t->kind == T_NUM && (!t->pp || define) && shorten_number(t, numbuf, sizeof numbuf)) {
+        } else if (t->kind == GLSL_NUM && (!t->pp || define) && shorten_number(t, numbuf, sizeof numbuf)) {
             s = numbuf;
         }
         int sp = need_space(prev, prev_kind, s, t->kind);
         /* "#define F(x)" is a function-like macro, "#define F (x)" is not */
-        if (define && pp_index == 2 && tok_is(t, "(") && t->space)
+        if (define && pp_index == 2 && glsl_tok_is(t, "(") && t->space)
             sp = 1;
         if (sp && sb_put(&out, " ", 1))
             goto done;

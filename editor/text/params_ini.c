@@ -7,6 +7,7 @@
 #include <string.h>
 #include <ini.h>
 #include "hlmath.h"
+#include "glsl.h"
 #include "params_ini.h"
 
 #define SCAN_MAX_ERRORS 50 /* a binary file would otherwise print one error per line */
@@ -132,31 +133,6 @@ int params_is_identifier(const char *s)
     while (is_alpha(s[n]) || is_digit(s[n]))
         n++;
     return s[n] == '\0' && n < PARAM_NAME_MAX;
-}
-
-/* GLSL keywords and reserved words: a uniform cannot be called that */
-static int is_glsl_keyword(const char *s)
-{
-    static const char *const words[] = {
-        "attribute", "const", "uniform", "varying", "buffer", "shared", "coherent", "volatile", "restrict",
-        "readonly", "writeonly", "atomic_uint", "layout", "centroid", "flat", "smooth", "noperspective",
-        "patch", "sample", "break", "continue", "do", "for", "while", "switch", "case", "default", "if",
-        "else", "subroutine", "in", "out", "inout", "float", "double", "int", "void", "bool", "true",
-        "false", "invariant", "precise", "discard", "return", "mat2", "mat3", "mat4", "dmat2", "dmat3",
-        "dmat4", "mat2x2", "mat2x3", "mat2x4", "mat3x2", "mat3x3", "mat3x4", "mat4x2", "mat4x3", "mat4x4",
-        "vec2", "vec3", "vec4", "ivec2", "ivec3", "ivec4", "bvec2", "bvec3", "bvec4", "dvec2", "dvec3",
-        "dvec4", "uint", "uvec2", "uvec3", "uvec4", "lowp", "mediump", "highp", "precision", "sampler1D",
-        "sampler2D", "sampler3D", "samplerCube", "sampler2DShadow", "sampler2DArray", "sampler2DRect",
-        "samplerBuffer", "isampler2D", "usampler2D", "image2D", "struct", "common", "partition", "active",
-        "asm", "class", "union", "enum", "typedef", "template", "this", "resource", "goto", "inline",
-        "noinline", "public", "static", "extern", "external", "interface", "long", "short", "half",
-        "fixed", "unsigned", "superp", "input", "output", "hvec2", "hvec3", "hvec4", "fvec2", "fvec3",
-        "fvec4", "filter", "sizeof", "cast", "namespace", "using", "main",
-    };
-    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
-        if (strcmp(words[i], s) == 0)
-            return 1;
-    return 0;
 }
 
 /* splits buf in place on blanks; returns the token count, or -1 if more than max */
@@ -463,7 +439,8 @@ static const char *bad_name(const char *name)
         return "names starting with 'gl_' are reserved by GLSL";
     if (strstr(name, "__"))
         return "names containing '__' are reserved by GLSL";
-    if (is_glsl_keyword(name))
+    /* a uniform cannot have a keyword's name, nor be main, the shader's entry */
+    if (glsl_is_keyword(name, strlen(name)) || strcmp(name, "main") == 0)
         return "it is a GLSL keyword";
     return NULL;
 }
