@@ -76,9 +76,8 @@ typedef struct opts {
 
 static int bad_usage(const char *fmt, const char *arg)
 {
-    fprintf(stderr, "hotloop: error: ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\n(try 'hotloop --help')\n");
+    diag_error(NULL, 0, fmt, arg);
+    diag_info("(try 'hotloop --help')");
     return EXIT_USAGE;
 }
 
@@ -181,7 +180,7 @@ static int session_open(session *s, const opts *o)
     demo_desc d = { .root = o->project, .read = fsio_read, .width = o->w, .height = o->h };
     s->dm = s->pixels ? demo_open(&d) : NULL;
     if (!s->dm) {
-        fprintf(stderr, "hotloop: error: cannot open the project in '%s'\n", o->project);
+        diag_error(NULL, 0, "cannot open the project in '%s'", o->project);
         session_close(s);
         return EXIT_RUNTIME;
     }
@@ -202,9 +201,10 @@ static void progress(int done, int total)
     int width = 40, fill = total ? done * width / total : width;
     if (!isatty(2)) {
         if (done == total || (total >= 10 && done % (total / 10) == 0))
-            fprintf(stderr, "%d/%d\n", done, total);
+            diag_info("%d/%d", done, total);
         return;
     }
+    /* the bar is redrawn in place, not a line: it stays out of diag */
     fprintf(stderr, "\r[%.*s%*s] %d/%d", fill, "########################################", width - fill, "", done, total);
     if (done == total)
         fputc('\n', stderr);
@@ -254,8 +254,8 @@ static int cmd_wav(opts *o)
     if (!rc) {
         rc = soundtrack_write_wav(&st, o->wav, first, n) ? EXIT_RUNTIME : EXIT_OK;
         if (!rc)
-            fprintf(stderr, "wrote %s (%.3f s from %.3f s; the song rendered in %.0f ms)\n", o->wav,
-                    (double)n / SYNTH_RATE, (double)first / SYNTH_RATE, st.render_ms);
+            diag_info("wrote %s (%.3f s from %.3f s; the song rendered in %.0f ms)", o->wav, (double)n / SYNTH_RATE,
+                      (double)first / SYNTH_RATE, st.render_ms);
     }
     soundtrack_free(&st);
     return rc;
@@ -274,7 +274,7 @@ static int cmd_video(opts *o)
         return rc;
     }
     if (system("command -v ffmpeg >/dev/null 2>&1")) {
-        fprintf(stderr, "hotloop: error: ffmpeg is not installed (scripts/deps.sh installs it)\n");
+        diag_error(NULL, 0, "ffmpeg is not installed (scripts/deps.sh installs it)");
         soundtrack_free(&st);
         return EXIT_RUNTIME;
     }
@@ -292,7 +292,7 @@ static int cmd_video(opts *o)
     snprintf(qv, sizeof qv, "'%s'", o->video);
     snprintf(qw, sizeof qw, "'%s'", wav);
     if (strchr(o->video, '\'')) {
-        fprintf(stderr, "hotloop: error: the video path may not contain a quote\n");
+        diag_error(NULL, 0, "the video path may not contain a quote");
         session_close(&s);
         remove(wav);
         return EXIT_USAGE;
@@ -303,7 +303,7 @@ static int cmd_video(opts *o)
              s.w, s.h, fps, qw, qv);
     FILE *ff = popen(cmd, "w");
     if (!ff) {
-        fprintf(stderr, "hotloop: error: cannot start ffmpeg\n");
+        diag_error(NULL, 0, "cannot start ffmpeg");
         session_close(&s);
         remove(wav);
         return EXIT_RUNTIME;
@@ -321,9 +321,9 @@ static int cmd_video(opts *o)
     remove(wav);
     session_close(&s);
     if (rc)
-        fprintf(stderr, "%s: error: ffmpeg failed\n", o->video);
+        diag_error(o->video, 0, "ffmpeg failed");
     else
-        fprintf(stderr, "wrote %s (%d frames at %g fps with the soundtrack)\n", o->video, frames, fps);
+        diag_info("wrote %s (%d frames at %g fps with the soundtrack)", o->video, frames, fps);
     return rc;
 }
 
@@ -348,10 +348,10 @@ static int cmd_render(opts *o)
     if (o->has_time) {
         rc = image_write_png(o->out, session_frame(&s, o->time), s.w, s.h) ? EXIT_RUNTIME : EXIT_OK;
         if (!rc)
-            fprintf(stderr, "wrote %s (t = %.3f s, %dx%d)\n", o->out, o->time, s.w, s.h);
+            diag_info("wrote %s (t = %.3f s, %dx%d)", o->out, o->time, s.w, s.h);
     } else {
         if (fsio_mkdir_p(o->out)) {
-            fprintf(stderr, "%s: error: cannot create directory\n", o->out);
+            diag_error(o->out, 0, "cannot create directory");
             session_close(&s);
             return EXIT_RUNTIME;
         }
@@ -363,7 +363,7 @@ static int cmd_render(opts *o)
             progress(i + 1, frames);
         }
         if (!rc)
-            fprintf(stderr, "wrote %d frames to %s\n", frames, o->out);
+            diag_info("wrote %d frames to %s", frames, o->out);
     }
     session_close(&s);
     return rc;
@@ -376,7 +376,7 @@ static int cmd_info(opts *o)
     size_t len;
     char *text = fsio_read(NULL, path, &len);
     if (!text) {
-        fprintf(stderr, "%s: error: cannot read file\n", path);
+        diag_error(path, 0, "cannot read file");
         return EXIT_RUNTIME;
     }
     project p = { 0 };
@@ -540,10 +540,10 @@ static int cmd_import_midi(int argc, char **argv)
     if (!errors) {
         FILE *f = out ? fopen(out, "w") : stdout;
         if (!f || fwrite(text, 1, len, f) != len || (out && fclose(f))) {
-            fprintf(stderr, "%s: error: cannot write\n", out ? out : "stdout");
+            diag_error(out ? out : "stdout", 0, "cannot write");
             rc = EXIT_RUNTIME;
         } else if (out) {
-            fprintf(stderr, "wrote %s from %s\n", out, in);
+            diag_info("wrote %s from %s", out, in);
         }
     }
     free(text);

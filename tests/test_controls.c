@@ -712,6 +712,7 @@ static void backends_fail_cleanly(void **state)
 {
     (void)state;
     char text[2048];
+    diag_set_sink(NULL, NULL); /* the backends say it through diag: its default sink, stderr as users see it */
     if (access("/dev/snd/seq", F_OK) == 0) {
         print_message("an ALSA sequencer is here: its failure is not tested\n");
     } else {

@@ -39,6 +39,7 @@ typedef struct live_scene {
 typedef struct live_msg {
     char text[LIVE_MSG_LEN];
     char tag[256];             /* the file whose reload produced it, "" otherwise */
+    diag_level level;
 } live_msg;
 
 struct live {
@@ -64,15 +65,21 @@ struct live {
 static void sink(void *user, diag_level level, const char *line)
 {
     live *lv = user;
-    (void)level;
     fprintf(stderr, "%s\n", line);
     if (lv->nmsg == LIVE_MSG_MAX) {
-        memmove(lv->msgs, lv->msgs + 1, sizeof lv->msgs[0] * (LIVE_MSG_MAX - 1));
+        /* full: the oldest info goes first, so progress never pushes a problem out */
+        int drop = 0;
+        while (drop < lv->nmsg - 1 && lv->msgs[drop].level != DIAG_INFO)
+            drop++;
+        if (lv->msgs[drop].level != DIAG_INFO)
+            drop = 0;
+        memmove(lv->msgs + drop, lv->msgs + drop + 1, sizeof lv->msgs[0] * (size_t)(LIVE_MSG_MAX - 1 - drop));
         lv->nmsg--;
     }
     live_msg *m = &lv->msgs[lv->nmsg++];
     snprintf(m->text, sizeof m->text, "%s", line);
     snprintf(m->tag, sizeof m->tag, "%s", lv->tag ? lv->tag : "");
+    m->level = level;
 }
 
 /* a clean reload of path: its old messages go (and those naming it) */
@@ -91,6 +98,7 @@ static void clear_messages(live *lv, const char *path)
 
 int live_message_count(const live *lv) { return lv->nmsg; }
 const char *live_message(const live *lv, int i) { return i >= 0 && i < lv->nmsg ? lv->msgs[i].text : NULL; }
+diag_level live_message_level(const live *lv, int i) { return i >= 0 && i < lv->nmsg ? lv->msgs[i].level : DIAG_NONE; }
 const live_status *live_get_status(const live *lv) { return &lv->status; }
 demo *live_demo(live *lv) { return lv->dm; }
 
@@ -413,9 +421,9 @@ static int reload_file(live *lv, const char *path, double now_ms)
     free(text);
     int ok = r.programs_failed + r.params_failed + r.project_failed == 0;
     if (ok) {
-        lv->tag = NULL;
         clear_messages(lv, path);
-        fprintf(stderr, "reload %s ok %.1f ms\n", path, r.ms);
+        diag_info("reload %s ok %.1f ms", path, r.ms); /* tagged: the next reload's line replaces it */
+        lv->tag = NULL;
     } else {
         diag_report(DIAG_NOTE, path, 0, 0, "reload failed in %.1f ms: the last good version stays", r.ms);
         lv->tag = NULL;

@@ -7,6 +7,7 @@
 #define HL_LIVE_H
 
 #include "demo.h"
+#include "diag.h"
 
 typedef struct live live;
 
@@ -52,10 +53,12 @@ typedef struct live_status {
 } live_status;
 const live_status *live_get_status(const live *lv);
 
-/* the latest messages (errors, warnings, notes) for the window, oldest first;
- * cleared for a file when it next reloads cleanly */
+/* the latest messages (errors, warnings, notes, and infos: what a reload did) for the
+ * window, oldest first; cleared for a file when it next reloads cleanly */
 int live_message_count(const live *lv);
 const char *live_message(const live *lv, int i);
+/* its level (DIAG_INFO: not a problem), DIAG_NONE past the end */
+diag_level live_message_level(const live *lv, int i);
 
 /* additions */
 /* edits applied but not yet written back (0 once live_flush or the debounce wrote them) */

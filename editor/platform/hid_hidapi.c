@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <wchar.h>
+#include "diag.h"
 #include "hid.h"
 
 #define HID_ENUM_MS 2000.0
@@ -61,7 +62,7 @@ static int wanted(const hid_hidapi *h, const char *name, const struct hid_device
 hid_hidapi *hid_hidapi_open(void)
 {
     if (hid_init() != 0) {
-        fprintf(stderr, "hotloop: hid: hidapi cannot start: HID only through --hid-raw\n");
+        diag_info("hotloop: hid: hidapi cannot start: HID only through --hid-raw");
         return NULL;
     }
     hid_hidapi *h = calloc(1, sizeof *h);
@@ -75,7 +76,7 @@ hid_hidapi *hid_hidapi_open(void)
         n++;
     hid_free_enumeration(list);
     if (!n)
-        fprintf(stderr, "hotloop: hid: no HID devices (hidapi on hidraw): watching for some to appear\n");
+        diag_info("hotloop: hid: no HID devices (hidapi on hidraw): watching for some to appear");
     return h;
 }
 
@@ -91,7 +92,7 @@ void hid_hidapi_want(hid_hidapi *h, const char *name)
 
 static void drop(hid_hidapi *h, int i, const char *why)
 {
-    fprintf(stderr, "hotloop: hid: %s %s\n", h->devs[i].name, why);
+    diag_info("hotloop: hid: %s %s", h->devs[i].name, why);
     hid_close(h->devs[i].dev);
     h->devs[i] = h->devs[--h->count];
 }
@@ -119,8 +120,7 @@ static void enumerate(hid_hidapi *h)
             continue;
         hid_device *dev = hid_open_path(d->path);
         if (!dev || hid_set_nonblocking(dev, 1) != 0) {
-            fprintf(stderr, "hotloop: hid: cannot open %s (%s): check the permissions of %s\n", name, d->path,
-                    d->path);
+            diag_info("hotloop: hid: cannot open %s (%s): check the permissions of %s", name, d->path, d->path);
             if (dev)
                 hid_close(dev);
             if (h->nfailed < HID_DEV_MAX)
@@ -132,7 +132,7 @@ static void enumerate(hid_hidapi *h)
         snprintf(o->name, sizeof o->name, "%s", name);
         o->dev = dev;
         o->seen = 1;
-        fprintf(stderr, "hotloop: hid: opened %s (%s)\n", name, d->path);
+        diag_info("hotloop: hid: opened %s (%s)", name, d->path);
     }
     hid_free_enumeration(list);
     for (int i = h->count - 1; i >= 0; i--)

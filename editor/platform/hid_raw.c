@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "diag.h"
 #include "hid.h"
 
 #define HID_RAW_RETRY_MS 500.0
@@ -36,12 +37,12 @@ static void raw_open(hid_raw *r)
     }
     if (r->fd < 0) {
         if (!r->said)
-            fprintf(stderr, "hotloop: hid-raw: %s: %s (retrying)\n", r->path, strerror(errno));
+            diag_info("hotloop: hid-raw: %s: %s (retrying)", r->path, strerror(errno));
         r->said = 1;
         return;
     }
     if (r->said)
-        fprintf(stderr, "hotloop: hid-raw: %s open\n", r->path);
+        diag_info("hotloop: hid-raw: %s open", r->path);
     r->said = 0;
     r->have = 0;
 }
@@ -100,7 +101,7 @@ int hid_raw_poll(hid_raw *r, double now_ms, hid_report_fn fn, void *user)
         if (n < 0 && (errno == EAGAIN || errno == EINTR))
             break;
         if (n < 0)
-            fprintf(stderr, "hotloop: hid-raw: %s: %s (reopening)\n", r->path, strerror(errno));
+            diag_info("hotloop: hid-raw: %s: %s (reopening)", r->path, strerror(errno));
         close(r->fd);
         r->fd = -1;
         r->next_try_ms = now_ms + HID_RAW_RETRY_MS;

@@ -1,4 +1,6 @@
-/* image: stb_image_write / stb_image (Debian libstb-dev) behind three functions. */
+/* image: stb_image_write / stb_image (Debian libstb-dev) behind three functions. Its
+ * error goes straight to stderr, not through diag: the Linux player links this file
+ * too, and there diag compiles away. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "diag.h"
 #include "midi.h"
 
 struct midi_alsa {
@@ -43,7 +44,7 @@ static void connect_port(midi_alsa *m, int client, int port)
     if (snd_seq_get_any_port_info(m->seq, client, port, pi) == 0 && wanted(pi) &&
         snd_seq_connect_from(m->seq, m->port, client, port) == 0) {
         m->connected++;
-        fprintf(stderr, "hotloop: midi: connected %d:%d %s\n", client, port, snd_seq_port_info_get_name(pi));
+        diag_info("hotloop: midi: connected %d:%d %s", client, port, snd_seq_port_info_get_name(pi));
     }
     snd_seq_port_info_free(pi);
 }
@@ -81,12 +82,12 @@ midi_alsa *midi_alsa_open(void)
     int err = snd_seq_open(&seq, "default", SND_SEQ_OPEN_INPUT, SND_SEQ_NONBLOCK);
     snd_lib_error_set_handler(NULL);
     if (err < 0) {
-        fprintf(stderr, "hotloop: midi: no ALSA sequencer (%s): MIDI only through --midi-raw\n", snd_strerror(err));
+        diag_info("hotloop: midi: no ALSA sequencer (%s): MIDI only through --midi-raw", snd_strerror(err));
         return NULL;
     }
     midi_alsa *m = calloc(1, sizeof *m);
     if (!m || snd_midi_event_new(256, &m->codec) < 0) {
-        fprintf(stderr, "hotloop: midi: out of memory\n");
+        diag_info("hotloop: midi: out of memory");
         snd_seq_close(seq);
         free(m);
         return NULL;
@@ -98,15 +99,15 @@ midi_alsa *midi_alsa_open(void)
     m->port = snd_seq_create_simple_port(seq, "controls", SND_SEQ_PORT_CAP_WRITE | SND_SEQ_PORT_CAP_SUBS_WRITE,
                                          SND_SEQ_PORT_TYPE_MIDI_GENERIC | SND_SEQ_PORT_TYPE_APPLICATION);
     if (m->port < 0) {
-        fprintf(stderr, "hotloop: midi: cannot create a sequencer port (%s)\n", snd_strerror(m->port));
+        diag_info("hotloop: midi: cannot create a sequencer port (%s)", snd_strerror(m->port));
         midi_alsa_close(m);
         return NULL;
     }
     snd_seq_connect_from(seq, m->port, SND_SEQ_CLIENT_SYSTEM, SND_SEQ_PORT_SYSTEM_ANNOUNCE);
     midi_parser_init(&m->parser);
     connect_all(m);
-    fprintf(stderr, "hotloop: midi: sequencer port %d:%d, %d input%s connected\n", m->client, m->port, m->connected,
-            m->connected == 1 ? "" : "s");
+    diag_info("hotloop: midi: sequencer port %d:%d, %d input%s connected", m->client, m->port, m->connected,
+              m->connected == 1 ? "" : "s");
     return m;
 }
 

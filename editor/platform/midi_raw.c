@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 #include <sys/stat.h>
+#include "diag.h"
 #include "midi.h"
 
 #define MIDI_RAW_RETRY_MS 500.0
@@ -35,12 +36,12 @@ static void raw_try_open(midi_raw *m)
     }
     if (m->fd < 0) {
         if (!m->said)
-            fprintf(stderr, "hotloop: midi-raw: %s: %s (retrying)\n", m->path, strerror(errno));
+            diag_info("hotloop: midi-raw: %s: %s (retrying)", m->path, strerror(errno));
         m->said = 1;
         return;
     }
     if (m->said)
-        fprintf(stderr, "hotloop: midi-raw: %s open\n", m->path);
+        diag_info("hotloop: midi-raw: %s open", m->path);
     m->said = 0;
     midi_parser_init(&m->parser);
 }
@@ -89,7 +90,7 @@ int midi_raw_poll(midi_raw *m, double now_ms, midi_event_fn fn, void *user)
         m->fd = -1;
         m->next_try_ms = now_ms + MIDI_RAW_RETRY_MS;
         if (n < 0)
-            fprintf(stderr, "hotloop: midi-raw: %s: %s (reopening)\n", m->path, strerror(errno));
+            diag_info("hotloop: midi-raw: %s: %s (reopening)", m->path, strerror(errno));
         break;
     }
     return events;

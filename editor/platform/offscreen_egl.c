@@ -1,5 +1,7 @@
 /* offscreen_egl: Mesa's surfaceless platform gives a context with no X and no
- * GBM (there is no /dev/dri here); everything draws into our own FBO. */
+ * GBM (there is no /dev/dri here); everything draws into our own FBO. Its errors go
+ * straight to stderr, not through diag: the Linux player links this file, and there
+ * diag compiles away while these are the player's only word on why it cannot draw. */
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <stdio.h>

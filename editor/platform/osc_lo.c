@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include "diag.h"
 #include "osc.h"
 
 #define OSC_PACKET_MAX 4096
@@ -28,13 +29,13 @@ osc_server *osc_open(const char *addr, int port)
     sa.sin_family = AF_INET;
     sa.sin_port = htons((unsigned short)port);
     if (port < 1 || port > 65535 || inet_pton(AF_INET, ip, &sa.sin_addr) != 1) {
-        fprintf(stderr, "hotloop: osc: bad address %s:%d\n", ip, port);
+        diag_info("hotloop: osc: bad address %s:%d", ip, port);
         return NULL;
     }
     int fd = socket(AF_INET, SOCK_DGRAM, 0);
     if (fd < 0 || fcntl(fd, F_SETFL, O_NONBLOCK) != 0 || fcntl(fd, F_SETFD, FD_CLOEXEC) != 0 ||
         bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0) {
-        fprintf(stderr, "hotloop: osc: cannot listen on udp %s:%d (%s): OSC is off\n", ip, port, strerror(errno));
+        diag_info("hotloop: osc: cannot listen on udp %s:%d (%s): OSC is off", ip, port, strerror(errno));
         if (fd >= 0)
             close(fd);
         return NULL;
@@ -45,7 +46,7 @@ osc_server *osc_open(const char *addr, int port)
         return NULL;
     }
     s->fd = fd;
-    fprintf(stderr, "hotloop: osc: listening on udp %s:%d for /param/NAME f\n", ip, port);
+    diag_info("hotloop: osc: listening on udp %s:%d for /param/NAME f", ip, port);
     return s;
 }
 

@@ -13,6 +13,7 @@
 #include <sys/inotify.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "diag.h"
 #include "fsio.h"
 #include "watch.h"
 #include "text/path.h"
@@ -133,7 +134,7 @@ watch *watch_open(void)
         return NULL;
     w->fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
     if (w->fd < 0) {
-        fprintf(stderr, "hotloop: error: cannot watch files (inotify): %s\n", strerror(errno));
+        diag_error(NULL, 0, "cannot watch files (inotify): %s", strerror(errno));
         free(w);
         return NULL;
     }
@@ -147,7 +148,7 @@ static int add_dir(watch *w, const char *dir, int recursive, int queue_files)
     const char *os = dir[0] ? dir : ".";
     int wd = inotify_add_watch(w->fd, os, WATCH_MASK);
     if (wd < 0) {
-        fprintf(stderr, "%s: error: cannot watch: %s\n", os, strerror(errno));
+        diag_error(os, 0, "cannot watch: %s", strerror(errno));
         return -1;
     }
     watch_dir *d = find_dir(w, wd);

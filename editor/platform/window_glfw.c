@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "diag.h"
 #include "window.h"
 
 #define WINDOW_KEYS 64
@@ -75,7 +76,7 @@ window *window_create(const window_desc *d)
 {
     glfwSetErrorCallback(on_error);
     if (!glfwInit()) {
-        fprintf(stderr, "hotloop: error: cannot open a window: %s\n", last_error);
+        diag_error(NULL, 0, "cannot open a window: %s", last_error);
         return NULL;
     }
     window *w = calloc(1, sizeof *w);
@@ -90,7 +91,7 @@ window *window_create(const window_desc *d)
         context_api = "EGL";
     }
     if (!w->win) {
-        fprintf(stderr, "hotloop: error: cannot create an OpenGL 3.3 core window: %s\n", last_error);
+        diag_error(NULL, 0, "cannot create an OpenGL 3.3 core window: %s", last_error);
         free(w);
         glfwTerminate();
         return NULL;

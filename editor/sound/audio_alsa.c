@@ -10,6 +10,7 @@
 #include <time.h>
 #include "audio.h"
 #include "clock.h"
+#include "diag.h"
 #include "synth.h"
 #include "wav.h"
 
@@ -86,8 +87,8 @@ audio *audio_open(const char *device)
         err = snd_pcm_set_params(pcm, SND_PCM_FORMAT_S16_LE, SND_PCM_ACCESS_RW_INTERLEAVED, 2, SYNTH_RATE, 1,
                                  LATENCY_US);
     if (err < 0) {
-        fprintf(stderr, "hotloop: no sound (ALSA device '%s': %s): playing silently on the wall clock\n", name,
-                snd_strerror(err));
+        diag_info("hotloop: no sound (ALSA device '%s': %s): playing silently on the wall clock", name,
+                  snd_strerror(err));
         if (pcm)
             snd_pcm_close(pcm);
         return NULL;

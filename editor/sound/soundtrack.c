@@ -235,7 +235,7 @@ int soundtrack_write_wav(const soundtrack *st, const char *path, int first, int 
 {
     FILE *f = fopen(path, "wb");
     if (!f) {
-        fprintf(stderr, "%s: error: cannot write\n", path);
+        diag_error(path, 0, "cannot write");
         return -1;
     }
     uint8_t h[44];
@@ -254,7 +254,7 @@ int soundtrack_write_wav(const soundtrack *st, const char *path, int first, int 
         ok = fwrite(pcm, 4, (size_t)k, f) == (size_t)k;
     }
     if (fclose(f) || !ok) {
-        fprintf(stderr, "%s: error: cannot write\n", path);
+        diag_error(path, 0, "cannot write");
         return -1;
     }
     return 0;

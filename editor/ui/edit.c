@@ -71,7 +71,7 @@ static int target_size(target *t, int w, int h)
     int ok = gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     if (!ok) {
-        fprintf(stderr, "hotloop: error: cannot create a %dx%d render target\n", w, h);
+        diag_error(NULL, 0, "cannot create a %dx%d render target", w, h);
         target_free(t);
         return -1;
     }
@@ -105,7 +105,7 @@ static void screenshot(const target *t, const char *root, double time, char *not
     snprintf(dir, sizeof dir, "%s/build/screenshots", root);
     snprintf(path, sizeof path, "%s/t%08.3f.png", dir, time);
     if (fsio_mkdir_p(dir) == 0 && image_write_png(path, px, t->w, t->h) == 0) {
-        fprintf(stderr, "hotloop: screenshot %s (%dx%d)\n", path, t->w, t->h);
+        diag_info("hotloop: screenshot %s (%dx%d)", path, t->w, t->h);
         snprintf(note, note_size, "screenshot %.400s (%dx%d)", path, t->w, t->h);
     } else {
         snprintf(note, note_size, "screenshot failed: cannot write %.400s", path);
@@ -224,7 +224,7 @@ static void new_song(editor *e)
         e->au_on = 0;
     }
     if (soundtrack_swap(&e->st))
-        fprintf(stderr, "hotloop: song %s rendered in %.0f ms, now playing\n", e->song_path, e->st.render_ms);
+        diag_info("hotloop: song %s rendered in %.0f ms, now playing", e->song_path, e->st.render_ms);
 }
 
 static void open_song(editor *e, const char *root, const project *p)
@@ -235,10 +235,10 @@ static void open_song(editor *e, const char *root, const project *p)
              p->song);
     live_set_file_hook(e->lv, song_changed, e);
     if (soundtrack_load(&e->st, e->song_path))
-        fprintf(stderr, "hotloop: the song has errors: playing without music until it is fixed\n");
+        diag_info("hotloop: the song has errors: playing without music until it is fixed");
     else
-        fprintf(stderr, "hotloop: song %s, %.1f s, rendered in %.0f ms\n", e->song_path, soundtrack_seconds(&e->st),
-                e->st.render_ms);
+        diag_info("hotloop: song %s, %.1f s, rendered in %.0f ms", e->song_path, soundtrack_seconds(&e->st),
+                  e->st.render_ms);
     if (!e->o->no_audio)
         e->au = audio_open(NULL);
 }
@@ -250,8 +250,8 @@ typedef struct pending_msgs { char line[16][300]; int n; } pending_msgs;
 static void pending_observe(void *user, diag_level level, const char *line)
 {
     pending_msgs *m = user;
-    if (level == DIAG_NOTE)
-        return;
+    if (level == DIAG_NOTE || level == DIAG_INFO)
+        return; /* the window lists what to fix: no notes, no progress */
     for (int i = 0; i < m->n; i++)
         if (!strcmp(m->line[i], line))
             return; /* a shader shared by several programs fails once for each */
@@ -278,8 +278,8 @@ static int wait_for_project(editor *e, const edit_opts *o, int pw, int ph)
         snprintf(dir, sizeof dir, "%s%s", o->project, dirs[i]);
         watch_add_dir(w, dir);
     }
-    fprintf(stderr, "hotloop: the project in '%s' does not open: fix the files above and save, the window "
-                    "retries\n", o->project);
+    diag_info("hotloop: the project in '%s' does not open: fix the files above and save, the window retries",
+              o->project);
     while (!e->lv) {
         if (quit_signal || window_should_close(e->win)) {
             watch_close(w);
@@ -317,7 +317,7 @@ static int wait_for_project(editor *e, const edit_opts *o, int pw, int ph)
         window_swap(e->win);
     }
     watch_close(w);
-    fprintf(stderr, "hotloop: the project opens now\n");
+    diag_info("hotloop: the project opens now");
     return 0;
 }
 
@@ -331,11 +331,11 @@ static int start(editor *e, const edit_opts *o)
         return -1;
     const char *missing = NULL;
     if (gl_load(window_proc, &missing)) {
-        fprintf(stderr, "hotloop: error: OpenGL entry point %s is missing\n", missing);
+        diag_error(NULL, 0, "OpenGL entry point %s is missing", missing);
         return -1;
     }
     if (ui_init(window_native(e->win))) {
-        fprintf(stderr, "hotloop: error: cannot start the user interface (Dear ImGui on OpenGL 3.3)\n");
+        diag_error(NULL, 0, "cannot start the user interface (Dear ImGui on OpenGL 3.3)");
         return -1;
     }
     e->ui_ok = 1;
@@ -507,8 +507,8 @@ static void frame(editor *e, double now, double dt, int *first)
     ui_render();
     window_swap(e->win);
     if (*first) {
-        fprintf(stderr, "hotloop: editing %s in a %dx%d window, demo %dx%d, %s\n", e->o->project, ww, wh, e->rt.w,
-                e->rt.h, pn->renderer);
+        diag_info("hotloop: editing %s in a %dx%d window, demo %dx%d, %s", e->o->project, ww, wh, e->rt.w, e->rt.h,
+                  pn->renderer);
         *first = 0;
     }
 }
@@ -516,8 +516,8 @@ static void frame(editor *e, double now, double dt, int *first)
 int edit_run(const edit_opts *o)
 {
     if (!window_display_available()) {
-        fprintf(stderr, "hotloop: no display (DISPLAY and WAYLAND_DISPLAY are unset): use 'hotloop render' or "
-                        "'make run' (a contact sheet) instead\n");
+        diag_info("hotloop: no display (DISPLAY and WAYLAND_DISPLAY are unset): use 'hotloop render' or "
+                  "'make run' (a contact sheet) instead");
         return 1;
     }
     editor *e = calloc(1, sizeof *e);
@@ -553,7 +553,7 @@ int edit_run(const edit_opts *o)
         live_flush(e->lv);
         rc = 0;
         if (quit_signal)
-            fprintf(stderr, "hotloop: %s: quitting\n", quit_signal == SIGINT ? "interrupted" : "terminated");
+            diag_info("hotloop: %s: quitting", quit_signal == SIGINT ? "interrupted" : "terminated");
     }
     controls_free(e->ctl);
     audio_close(e->au);

@@ -472,18 +472,25 @@ void panels_status(panels *p, ui_rect r, int flags)
 
 void panels_messages(panels *p, ui_rect r, int flags)
 {
-    int n = live_message_count(p->lv);
+    int n = live_message_count(p->lv), problems = 0;
+    for (int i = 0; i < n; i++)
+        problems += live_message_level(p->lv, i) != DIAG_INFO; /* what a reload did is no problem */
     char title[48];
-    snprintf(title, sizeof title, "Messages (%d)###messages", n);
+    snprintf(title, sizeof title, "Messages (%d)###messages", problems);
     if (ui_window_begin(title, r, flags)) {
-        if (!n)
+        if (!problems)
             ui_text_disabled("no errors: edit a shader or a scene .ini and save it");
         for (int i = 0; i < n; i++) {
             const char *m = live_message(p->lv, i);
             size_t rl = p->root ? strlen(p->root) : 0;
             if (rl && !strncmp(m, p->root, rl) && m[rl] == '/')
                 m += rl + 1;
-            uint32_t col = strstr(m, "error:") ? COL_ERROR : strstr(m, "warning:") ? COL_WARN : COL_TEXT;
+            /* an info is plain text whatever it quotes; the others as their text says (a GL log in a
+             * note has its own "error:") */
+            uint32_t col = live_message_level(p->lv, i) == DIAG_INFO ? COL_TEXT
+                           : strstr(m, "error:")                     ? COL_ERROR
+                           : strstr(m, "warning:")                   ? COL_WARN
+                                                                     : COL_TEXT;
             ui_push_id(i);
             ui_text_colored(col, m);
             ui_pop_id();
