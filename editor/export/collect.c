@@ -1,0 +1,54 @@
+/* collect: the export's second step. Every (stage, file) a program of the open demo is
+ * built from, in first-use order, include-expanded behind its stage's prelude: the
+ * shaders the release holds. */
+#include <stdio.h>
+#include <string.h>
+#include "diag.h"
+#include "export_internal.h"
+#include "platform/fsio.h"
+#include "text/path.h"
+
+static int add_shader(exporter *x, int stage, const char *path)
+{
+    char prefix[PATH_MAX + 16];
+    path_join(prefix, sizeof prefix, x->root, "shaders/");
+    size_t k = strlen(prefix);
+    if (strncmp(path, prefix, k)) {
+        diag_error(path, 0, "the export takes shaders from %s only", prefix);
+        return -1;
+    }
+    for (int i = 0; i < x->nsh; i++) {
+        if (!strcmp(x->sh[i].path, path) && x->sh[i].stage == stage)
+            return 0;
+        if (!strcmp(x->sh[i].path, path)) {
+            diag_error(path, 0, "the export needs one stage per shader file (used as two here)");
+            return -1;
+        }
+    }
+    if (x->nsh == EX_MAX_SHADERS || strlen(path + k) >= sizeof x->sh[0].name) {
+        diag_error(path, 0, "too many shaders or too long a name for the export");
+        return -1;
+    }
+    ex_shader *s = &x->sh[x->nsh++];
+    snprintf(s->name, sizeof s->name, "%s", path + k);
+    snprintf(s->path, sizeof s->path, "%s", path);
+    s->stage = stage;
+    return shader_expand(&s->src, path, program_prelude[stage], fsio_read, NULL);
+}
+
+int ex_collect_shaders(exporter *x, demo *dm)
+{
+    char path[PATH_MAX + 64];
+    path_join(path, sizeof path, x->root, "shaders/fullscreen.vert"); /* the fade (engine/demo.c) */
+    int err = add_shader(x, STAGE_VERTEX, path);
+    path_join(path, sizeof path, x->root, "shaders/fade.frag");
+    err |= add_shader(x, STAGE_FRAGMENT, path);
+    for (int i = 0; i < demo_scene_count(dm); i++) {
+        const scene_ctx *c = demo_scene(dm, i);
+        for (int p = 0; p < c->nprogs; p++)
+            for (int s = 0; s < STAGE_COUNT; s++)
+                if (c->progs[p].path[s][0])
+                    err |= add_shader(x, s, c->progs[p].path[s]);
+    }
+    return err ? -1 : 0;
+}
