@@ -1,6 +1,8 @@
 /* test_minify: the GLSL minifier (editor/export/minify.c) on tricky GLSL, checked by
  * properties (values read back, names consistent, glslangValidator accepts the
- * result) and on every shader of the demo, whose sizes before and after it prints. */
+ * result) and on every shader of the demo, whose sizes before and after it prints; the
+ * shared GLSL words (editor/text/glsl.c), the export's unused-code pass and its scan of
+ * the C sources for HL_NAME. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -11,10 +13,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <sys/stat.h>
 
 #include "diag.h"
 #include "platform/fsio.h"
+#include "export/export_internal.h"
 #include "export/minify.h"
+#include "text/glsl.h"
 #include "text/shader.h"
 
 static int g_errors;
@@ -632,6 +637,111 @@ static void test_demo_shaders(void **state)
     minify_names_free(map);
 }
 
+/* ---- the shared words, the unused-code pass, the HL_NAME scan ---- */
+
+static void test_glsl_words(void **state)
+{
+    (void)state;
+    /* one list: the reserved words the parameter check once lacked are keywords too */
+    static const char *const kw[] = { "packed", "row_major", "image3D", "uniform", "sampler2D", "resource" };
+    for (size_t i = 0; i < sizeof kw / sizeof *kw; i++) {
+        assert_true(glsl_is_keyword(kw[i], strlen(kw[i])));
+        assert_true(glsl_is_word(kw[i], strlen(kw[i])));
+    }
+    /* built-ins and layout names: never renamed, yet a uniform may have such a name */
+    static const char *const other[] = { "mix", "offset", "location", "texture" };
+    for (size_t i = 0; i < sizeof other / sizeof *other; i++) {
+        assert_false(glsl_is_keyword(other[i], strlen(other[i])));
+        assert_true(glsl_is_word(other[i], strlen(other[i])));
+    }
+    assert_true(glsl_is_word("gl_FragCoord", 12));
+    assert_true(glsl_is_word("a__b", 4));
+    assert_false(glsl_is_word("u_time", 6));
+    assert_false(glsl_is_keyword("main", 4));
+}
+
+static char *strip(const char *src)
+{
+    size_t n = strlen(src);
+    char *t = malloc(n + 1);
+    memcpy(t, src, n + 1);
+    size_t w = ex_strip_unused(t, n);
+    assert_int_equal(strlen(t), w);
+    return t;
+}
+
+static void test_strip_unused(void **state)
+{
+    (void)state;
+    char *r = strip("uniform float u;uniform float v[2];uniform vec3 w;float f(float x){return x;}"
+                    "float g(float x);float g(float x){return f(x)+w.x;}float h(){return 1e5;}"
+                    "void main(){gl_FragColor=vec4(g(u));}");
+    /* main reaches g, g reaches f and w; v and h are not reached */
+    assert_string_equal(r, "uniform float u;uniform vec3 w;float f(float x){return x;}float g(float x);"
+                           "float g(float x){return f(x)+w.x;}void main(){gl_FragColor=vec4(g(u));}");
+    free(r);
+    /* a preprocessor line stays on its own line, and its names count as uses */
+    r = strip("float a(){return 1.;}float b(){return 2.;}\n#define K b()\nfloat c(){return 3.;}"
+              "void main(){gl_FragColor=vec4(K);}");
+    assert_string_equal(r, "float b(){return 2.;}\n#define K b()\nvoid main(){gl_FragColor=vec4(K);}");
+    free(r);
+    /* what the lexer rejects is kept as it is */
+    r = strip("float a(){return 1.;}void main(){@}");
+    assert_string_equal(r, "float a(){return 1.;}void main(){@}");
+    free(r);
+}
+
+static void put_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static int has_name(const ex_names *l, const char *name)
+{
+    for (int i = 0; i < l->n; i++)
+        if (!strcmp(l->v[i], name))
+            return 1;
+    return 0;
+}
+
+/* the export's scan reads the C sources of a tree, its subfolders included */
+static void test_hl_names_scan(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/hl_names_XXXXXX", path[512];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/top.c", dir);
+    put_file(path, "glUniform1f(loc(HL_NAME(u_top)), 1);\n");
+    snprintf(path, sizeof path, "%s/sub", dir);
+    assert_int_equal(mkdir(path, 0700), 0);
+    snprintf(path, sizeof path, "%s/sub/inner.h", dir);
+    put_file(path, "#define X HL_NAME(u_inner) HL_NAME(u_top) HL_NAME(1bad) HL_NAME(a b)\n");
+    snprintf(path, sizeof path, "%s/sub/deeper", dir);
+    assert_int_equal(mkdir(path, 0700), 0);
+    snprintf(path, sizeof path, "%s/sub/deeper/deep.c", dir);
+    put_file(path, "HL_NAME(u_deep)\n");
+    snprintf(path, sizeof path, "%s/sub/notes.txt", dir);
+    put_file(path, "HL_NAME(u_not_c)\n");
+    ex_names l = { 0 };
+    ex_scan_hl_names(dir, &l);
+    assert_int_equal(l.n, 3);
+    assert_false(l.oom);
+    assert_true(has_name(&l, "u_top"));
+    assert_true(has_name(&l, "u_inner"));
+    assert_true(has_name(&l, "u_deep"));
+    ex_names_free(&l);
+    static const char *const files[] = { "sub/deeper/deep.c", "sub/deeper", "sub/notes.txt", "sub/inner.h", "sub",
+                                         "top.c" };
+    for (size_t i = 0; i < sizeof files / sizeof *files; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        remove(path);
+    }
+    rmdir(dir);
+}
+
 int main(void)
 {
     diag_set_sink(sink, NULL);
@@ -645,6 +755,9 @@ int main(void)
         cmocka_unit_test(test_program_varyings),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_demo_shaders),
+        cmocka_unit_test(test_glsl_words),
+        cmocka_unit_test(test_strip_unused),
+        cmocka_unit_test(test_hl_names_scan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

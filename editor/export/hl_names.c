@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "export_internal.h"
 #include "platform/fsio.h"
 #include "text/glsl.h"
@@ -33,15 +34,28 @@ void ex_names_free(ex_names *l)
     l->n = 0;
 }
 
-void ex_scan_hl_names(const char *base, ex_names *l)
+/* a C source or header: NAME.c or NAME.h */
+static int is_c_source(const char *name)
+{
+    size_t n = strlen(name);
+    return n >= 3 && name[n - 2] == '.' && (name[n - 1] == 'c' || name[n - 1] == 'h');
+}
+
+/* depth: folders below the top, bounded so a tree of links cannot loop */
+static void scan_dir(const char *base, ex_names *l, int depth)
 {
     char path[PATH_MAX + 300];
     DIR *d = opendir(base);
     for (struct dirent *de; d && (de = readdir(d));) {
-        size_t n = strlen(de->d_name), len;
-        if (n < 3 || de->d_name[n - 2] != '.' || (de->d_name[n - 1] != 'c' && de->d_name[n - 1] != 'h'))
-            continue;
+        struct stat st;
         snprintf(path, sizeof path, "%s/%s", base, de->d_name);
+        if (de->d_name[0] != '.' && depth < 16 && !lstat(path, &st) && S_ISDIR(st.st_mode)) {
+            scan_dir(path, l, depth + 1);
+            continue;
+        }
+        if (!is_c_source(de->d_name))
+            continue;
+        size_t len;
         char *t = fsio_read(NULL, path, &len);
         for (char *c = t; c && (c = strstr(c, "HL_NAME(")); c++) {
             c += 8;
@@ -56,6 +70,8 @@ void ex_scan_hl_names(const char *base, ex_names *l)
     if (d)
         closedir(d);
 }
+
+void ex_scan_hl_names(const char *dir, ex_names *l) { scan_dir(dir, l, 0); }
 
 void ex_c_names(exporter *x, ex_names *l)
 {
