@@ -4,26 +4,27 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "diag.h"
 #include "export_internal.h"
 
 int ex_build_players(exporter *x)
 {
     if (strchr(x->out, '\'') || strchr(x->o->src_root, '\'')) {
-        fprintf(stderr, "hotloop: error: the export paths may not contain a quote\n");
+        diag_error(NULL, 0, "the export paths may not contain a quote");
         return -1;
     }
     /* the players are packed by this very program */
     char self[PATH_MAX] = "", cmd[4 * PATH_MAX];
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0 || strchr(self, '\'')) {
-        fprintf(stderr, "hotloop: error: cannot find its own path to pack the players\n");
+        diag_error(NULL, 0, "cannot find its own path to pack the players");
         return -1;
     }
     self[n] = 0;
     snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' PACKFLAGS='%s' >&2",
              x->o->src_root, x->out, self, x->o->best ? "--best" : "");
     if (system(cmd) != 0) {
-        fprintf(stderr, "hotloop: error: building the players failed (above)\n");
+        diag_error(NULL, 0, "building the players failed (above)");
         return -1;
     }
     return 0;

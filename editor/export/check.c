@@ -79,7 +79,7 @@ int ex_check_minified(exporter *x, demo *dm, offscreen *off)
     x->only = -1;
     if (render_checks(x, off, fsio_read, &orig, 0, orig.n) ||
         (hl_name_map(map_name, x), render_checks(x, off, read_minified, &mini, 0, mini.n))) {
-        fprintf(stderr, "hotloop: error: a minified shader does not compile or link (named above)\n");
+        diag_error(NULL, 0, "a minified shader does not compile or link (named above)");
         goto done;
     }
     rc = 0;
@@ -90,8 +90,8 @@ int ex_check_minified(exporter *x, demo *dm, offscreen *off)
         rc = -1;
         float local;
         int sc = project_scene_at(&x->proj, orig.t[i], &local);
-        fprintf(stderr, "hotloop: error: at t = %.2f s (scene %s) the minified shaders draw %ld pixels differently "
-                        "(max delta %d)\n", orig.t[i], x->proj.scenes[sc].name, d.over, d.max_delta);
+        diag_error(NULL, 0, "at t = %.2f s (scene %s) the minified shaders draw %ld pixels differently (max delta %d)",
+                   orig.t[i], x->proj.scenes[sc].name, d.over, d.max_delta);
         /* one shader at a time, to name the guilty */
         const scene_ctx *c = demo_scene(dm, sc);
         for (int s = 0; s < x->nsh; s++) {
@@ -109,8 +109,7 @@ int ex_check_minified(exporter *x, demo *dm, offscreen *off)
         }
     }
     if (!rc)
-        fprintf(stderr, "      %d frames at %dx%d: the minified shaders draw the originals' pixels\n", orig.n, orig.w,
-                orig.h);
+        diag_info("      %d frames at %dx%d: the minified shaders draw the originals' pixels", orig.n, orig.w, orig.h);
 done:
     hl_name_map(NULL, NULL);
     free(orig.px);

@@ -2,6 +2,7 @@
  * from reading the project to the size report (export_internal.h lists them, one file
  * each), holds the release to its budget and frees what the steps made. */
 #include <limits.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,25 +12,31 @@
 #include "platform/fsio.h"
 #include "text/path.h"
 
-static void step(exporter *x, const char *fmt, const char *arg)
+/* "[3/6] minifying the shaders" */
+static void step(exporter *x, const char *fmt, ...) HL_PRINTF(2, 3);
+static void step(exporter *x, const char *fmt, ...)
 {
-    fprintf(stderr, "[%d/%d] ", ++x->step, x->steps);
-    fprintf(stderr, fmt, arg);
-    fputc('\n', stderr);
+    char what[PATH_MAX + 128];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    diag_info("[%d/%d] %s", ++x->step, x->steps, what);
 }
 
 /* over the budget the export fails (the files stay for inspection); over the target it warns */
 static int over_budget(exporter *x, long total)
 {
     long budget = x->o->budget > 0 ? x->o->budget : EXPORT_BUDGET;
+    char path[PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/demo.exe", x->out);
     if (total > budget) {
-        fprintf(stderr, "%s/demo.exe: error: %ld bytes is over the %g KiB budget (%ld bytes too many; the file "
-                        "stays for inspection)\n", x->out, total, (double)budget / 1024.0, total - budget);
+        diag_error(path, 0, "%ld bytes is over the %g KiB budget (%ld bytes too many; the file stays for inspection)",
+                   total, (double)budget / 1024.0, total - budget);
         return -1;
     }
     if (total > EXPORT_TARGET)
-        fprintf(stderr, "%s/demo.exe: warning: %ld bytes is over the %d KiB target\n", x->out, total,
-                EXPORT_TARGET / 1024);
+        diag_warning(path, 0, "%ld bytes is over the %d KiB target", total, EXPORT_TARGET / 1024);
     return 0;
 }
 
@@ -52,7 +59,7 @@ int export_run(const export_opts *o)
     /* make runs in the source tree: the output path must not depend on the current directory */
     char cwd[PATH_MAX];
     if (fsio_mkdir_p(out) || (out[0] != '/' && !getcwd(cwd, sizeof cwd))) {
-        fprintf(stderr, "%s: error: cannot create directory\n", out);
+        diag_error(out, 0, "cannot create directory");
         goto done;
     }
     if (out[0] == '/')
@@ -63,16 +70,16 @@ int export_run(const export_opts *o)
     step(x, "reading %s: project, parameters and tracks, song", o->project);
     if (ex_read_project(x))
         goto done;
-    step(x, "opening the demo to find its shaders%s", "");
+    step(x, "opening the demo to find its shaders");
     off = offscreen_create(320, 180, 0);
     demo_desc d = { .root = o->project, .read = fsio_read, .width = 320, .height = 180 };
     if (!off || !(dm = demo_open(&d)) || ex_collect_shaders(x, dm))
         goto done;
     size_t before, after;
-    step(x, "minifying the shaders%s", "");
+    step(x, "minifying the shaders");
     if (ex_minify_shaders(x, &before, &after))
         goto done;
-    fprintf(stderr, "      %d stages: %zu bytes expanded, %zu minified\n", x->nsh, before, after);
+    diag_info("      %d stages: %zu bytes expanded, %zu minified", x->nsh, before, after);
     if (ex_freeze_names(x))
         goto done;
     char path[PATH_MAX + 16];
@@ -80,7 +87,7 @@ int export_run(const export_opts *o)
     step(x, "writing %s", path);
     if (ex_write_frozen(x, path))
         goto done;
-    step(x, "checking the minified shaders against the originals%s", "");
+    step(x, "checking the minified shaders against the originals");
     if (ex_check_minified(x, dm, off))
         goto done;
     step(x, "building demo.exe (i686-w64-mingw32) and demo (Linux) in %s", x->out);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "diag.h"
 #include "pack.h"
 #include "unpack.h"
 #include "platform/fsio.h"
@@ -220,13 +221,13 @@ int pack_load_pe(const uint8_t *f, size_t len, pack_image *im, char *err, size_t
 #undef FAIL
 }
 
-/* redrawn in place on a terminal; a line per round when stderr is a file or a pipe */
+/* redrawn in place on a terminal (stderr itself: a message ends its line, this one must not);
+ * a message per round when stderr is a file or a pipe */
 static void print_progress(void *user, int done, int total, long best)
 {
     if (!isatty(2)) {
         if (done % UNPACK_MODELS == 0)
-            fprintf(stderr, "%s: searching the model's contexts, %d of %d, %ld bytes\n", (const char *)user, done,
-                    total, best);
+            diag_info("%s: searching the model's contexts, %d of %d, %ld bytes", (const char *)user, done, total, best);
         return;
     }
     fprintf(stderr, "\r%s: searching the model's contexts %3d%%, %ld bytes", (const char *)user, 100 * done / total,
@@ -280,15 +281,15 @@ int pack_main(int argc, char **argv)
         else
             files[nfiles++] = argv[i];
     if (usage || nfiles != 2) {
-        fprintf(stderr, "usage: hotloop pack [--best] [--masks M0,...,M%d] [--costs FILE] PLAYER.exe OUT.c\n"
-                        "  --masks: the model's %d context masks (0-255 each; what --best found), "
-                        "from which --best searches on\n", UNPACK_MODELS - 1, UNPACK_MODELS);
+        diag_info("usage: hotloop pack [--best] [--masks M0,...,M%d] [--costs FILE] PLAYER.exe OUT.c\n"
+                  "  --masks: the model's %d context masks (0-255 each; what --best found), "
+                  "from which --best searches on", UNPACK_MODELS - 1, UNPACK_MODELS);
         return 2;
     }
     size_t len = 0;
     uint8_t *f = (uint8_t *)fsio_read(NULL, files[0], &len);
     if (!f) {
-        fprintf(stderr, "%s: error: cannot read\n", files[0]);
+        diag_error(files[0], 0, "cannot read");
         return 1;
     }
     char err[160];
@@ -301,7 +302,7 @@ int pack_main(int argc, char **argv)
         rc = -1;
     }
     if (rc) {
-        fprintf(stderr, "%s: error: %s\n", files[0], err);
+        diag_error(files[0], 0, "%s", err);
         return 1;
     }
     unpack_calls(im.img + (im.text - im.first), im.text_size, 1);
@@ -310,7 +311,7 @@ int pack_main(int argc, char **argv)
     if ((costs && !cost) || (best && pack_search(im.img, im.size, mask, 4, print_progress, (void *)files[0]) < 0) ||
         pack_compress(im.img, im.size, mask, &out, &n, cost)) {
         free(im.img), free(cost);
-        fprintf(stderr, "%s: error: out of memory\n", files[0]);
+        diag_error(files[0], 0, "out of memory");
         return 1;
     }
     FILE *o = fopen(files[1], "w");
@@ -331,10 +332,10 @@ int pack_main(int argc, char **argv)
         fprintf(o, "\n};\n");
     }
     if (!o || fclose(o)) {
-        fprintf(stderr, "%s: error: cannot write\n", files[1]);
+        diag_error(files[1], 0, "cannot write");
         rc = 1;
     } else if (costs && write_costs(costs, im.size, n, mask, cost)) {
-        fprintf(stderr, "%s: error: cannot write\n", costs);
+        diag_error(costs, 0, "cannot write");
         rc = 1;
     }
     free(out), free(cost);
