@@ -108,9 +108,9 @@ done:
     return rc;
 }
 
-static void report_line(FILE *f, const char *what, long raw, long packed, long total, const char *note)
+static void report_line(FILE *f, int w, const char *what, long raw, long packed, long total, const char *note)
 {
-    fprintf(f, "  %-18s %7ld %7ld  %5.1f%%  %s\n", what, raw, packed, total ? 100.0 * (double)packed / (double)total : 0.0,
+    fprintf(f, "  %-*s %7ld %7ld  %5.1f%%  %s\n", w, what, raw, packed, total ? 100.0 * (double)packed / (double)total : 0.0,
             note);
 }
 
@@ -127,6 +127,12 @@ int ex_size_report(exporter *x, size_t shaders_before, long *total)
     char note[128];
     long budget = x->o->budget > 0 ? x->o->budget : EXPORT_BUDGET;
     snprintf(path, sizeof path, "%s/size.txt", x->out);
+    /* the name column: as wide as the longest object's name ("engine/program_frozen"), so the
+     * two tables keep one set of columns */
+    int w = 18;
+    for (int i = 0; i < s.nobj; i++)
+        if ((int)strlen(s.obj[i].name) > w)
+            w = (int)strlen(s.obj[i].name);
     FILE *files[2] = { stdout, fopen(path, "w") };
     for (int k = 0; k < 2; k++) {
         FILE *f = files[k];
@@ -134,28 +140,28 @@ int ex_size_report(exporter *x, size_t shaders_before, long *total)
             continue;
         fprintf(f, "demo.exe: %ld bytes (%.1f KiB) of a %g KiB budget; target %d KiB, ambition %d KiB\n", s.total,
                 (double)s.total / 1024.0, (double)budget / 1024.0, EXPORT_TARGET / 1024, EXPORT_AMBITION / 1024);
-        fprintf(f, "  %-18s %7s %7s  %6s\n", "part", "linked", "packed", "share");
-        report_line(f, "code (.text)", s.raw[EXPORT_CODE], s.packed[EXPORT_CODE], s.total,
+        fprintf(f, "  %-*s %7s %7s  %6s\n", w, "part", "linked", "packed", "share");
+        report_line(f, w, "code (.text)", s.raw[EXPORT_CODE], s.packed[EXPORT_CODE], s.total,
                     "engine, scenes, synth, player");
         snprintf(note, sizeof note, "%d stages in %d distinct pieces, from %zu bytes expanded", x->nsh, x->npiece,
                  shaders_before);
-        report_line(f, "shaders", s.raw[EXPORT_SHADERS], s.packed[EXPORT_SHADERS], s.total, note);
-        report_line(f, "song", s.raw[EXPORT_SONG], s.packed[EXPORT_SONG], s.total, "song_to_binary");
-        report_line(f, "params and tracks", s.raw[EXPORT_TRACKS], s.packed[EXPORT_TRACKS], s.total,
+        report_line(f, w, "shaders", s.raw[EXPORT_SHADERS], s.packed[EXPORT_SHADERS], s.total, note);
+        report_line(f, w, "song", s.raw[EXPORT_SONG], s.packed[EXPORT_SONG], s.total, "song_to_binary");
+        report_line(f, w, "params and tracks", s.raw[EXPORT_TRACKS], s.packed[EXPORT_TRACKS], s.total,
                     "short names (frozen_names.h), floats as short decimals");
-        report_line(f, "other", s.raw[EXPORT_OTHER], s.packed[EXPORT_OTHER], s.total,
+        report_line(f, w, "other", s.raw[EXPORT_OTHER], s.packed[EXPORT_OTHER], s.total,
                     "PE headers, imports, engine tables, padding");
-        report_line(f, "unpacking stub", 0, s.stub, s.total, "its headers, imports, unpacker, 512-byte section padding");
-        fprintf(f, "  %-18s %7ld %7ld  packed by `hotloop pack` (docs/export.md)\n", "total", s.linked, s.total);
+        report_line(f, w, "unpacking stub", 0, s.stub, s.total, "its headers, imports, unpacker, 512-byte section padding");
+        fprintf(f, "  %-*s %7ld %7ld  packed by `hotloop pack` (docs/export.md)\n", w, "total", s.linked, s.total);
         /* the contexts, to keep what a search found: make players PACKFLAGS='--masks ...' */
-        fprintf(f, "  %-18s --masks ", "contexts");
+        fprintf(f, "  %-*s --masks ", w, "contexts");
         for (int m = 0; m < UNPACK_MODELS; m++)
             fprintf(f, "%s%#x", m ? "," : "", s.mask[m]);
         fprintf(f, "%s\n", memcmp(s.mask, pack_default_masks, UNPACK_MODELS) ? " (searched)" : " (the defaults)");
         if (s.nobj)
             fprintf(f, "code and constants by object (the link map):\n");
         for (int i = 0; i < s.nobj; i++)
-            fprintf(f, "  %-18s %7ld %7ld  %5.1f%%\n", s.obj[i].name, s.obj[i].linked, s.obj[i].packed,
+            fprintf(f, "  %-*s %7ld %7ld  %5.1f%%\n", w, s.obj[i].name, s.obj[i].linked, s.obj[i].packed,
                     100.0 * (double)s.obj[i].packed / (double)s.total);
     }
     if (files[1])
