@@ -31,6 +31,9 @@ CFLAGS  += -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=und
 endif
 
 ifeq ($(SAN),1)
+# the C scenes the editor builds: ASan only (UBSan ends the process on a fault that the
+# editor's guard is there to contain, a scene's NULL store among them)
+SCENE_SAN := -fsanitize=address -fno-omit-frame-pointer
 CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 CXXFLAGS += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 LDFLAGS += -fsanitize=address,undefined
@@ -45,11 +48,16 @@ lib_of    = $(BUILD)/lib/libhl_$(1).a
 objs_of   = $(patsubst %.cpp,$(BUILD)/%.o,$(patsubst %.c,$(BUILD)/%.o,$(1)))
 LIBS      := $(foreach c,$(COMPONENTS),$(call lib_of,$(c)))
 LINK_LIBS := -Wl,--start-group $(LIBS) -Wl,--end-group
+# what loads C scenes links the engine whole, its symbols exported: the scenes call into it
+LINK_SCENE_HOST := -rdynamic -Wl,--start-group $(filter-out $(call lib_of,engine),$(LIBS)) \
+                   -Wl,--whole-archive $(call lib_of,engine) -Wl,--no-whole-archive -Wl,--end-group
 HOTLOOP  := $(BUILD)/hotloop
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 # the tests of the controllers' backends (ALSA, hidapi, liblo) and of MIDI import (libsmf) link the
 # editor's libraries; every other test links only headless GL, inih and libm
 UI_TESTS := $(addprefix $(BUILD)/tests/,test_controls test_midi)
+# the tests that open projects with C scenes load them as the editor does
+SCENE_TESTS := $(addprefix $(BUILD)/tests/,test_render test_live test_cscene)
 DEPS_OK  := build/.deps-ok
 
 .PHONY: all run test test-unit san fuzz golden bench deps clean export
@@ -66,6 +74,9 @@ $(BUILD)/%.o: %.c | $(DEPS_OK)
 # the editor's rooms, the tests and the benches see editor/ too; the engine and the scenes do not
 $(BUILD)/editor/%.o $(BUILD)/tests/%.o $(BUILD)/bench/%.o: CFLAGS += $(EDITOR_INC) -I.
 $(BUILD)/editor/sound/midi_import.o: CFLAGS += $(SMF_CFLAGS)
+# the C scenes the editor builds get its sanitizers too (they run inside it)
+$(BUILD)/editor/live/cscene.o: CFLAGS += -DHL_SCENE_CFLAGS='"$(SCENE_SAN)"'
+$(BUILD)/editor/live/cscene.o: Makefile
 
 $(BUILD)/%.o: %.cpp | $(DEPS_OK)
 	@mkdir -p $(dir $@)
@@ -80,7 +91,7 @@ endef
 $(foreach c,$(COMPONENTS),$(eval $(call component_lib,$(c))))
 
 $(HOTLOOP): $(BUILD)/editor/main.o $(LIBS)
-	$(CC) $(LDFLAGS) -o $@ $< $(LINK_LIBS) $(LDLIBS) $(UI_LIBS)
+	$(CC) $(LDFLAGS) -o $@ $< $(LINK_SCENE_HOST) $(LDLIBS) $(UI_LIBS)
 
 # the release: demo.exe (Win32) and demo (Linux) in build/release, from the bundled demo
 include player/player.mk
@@ -88,7 +99,7 @@ export: all
 	$(HOTLOOP) export
 
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(LIBS)
-	$(CC) $(LDFLAGS) -o $@ $< $(LINK_LIBS) $(LDLIBS) $(UI_LIBS)
+	$(CC) $(LDFLAGS) -o $@ $< $(LINK_SCENE_HOST) $(LDLIBS) $(UI_LIBS)
 # the synth's code size is taken as the release compiles it: its flags and HL_PLAYER
 $(BUILD)/bench/bench_synth.o: CFLAGS += -DSYNTH_RELEASE_FLAGS='"$(filter-out -MMD -MP -I% -D% -W%,$(WIN_CFLAGS)) -DHL_PLAYER $(SYNTH_WIN_CFLAGS)"'
 $(BUILD)/bench/bench_synth.o: player/player.mk
@@ -97,7 +108,8 @@ $(BUILD)/bench/bench_synth.o: player/player.mk
 $(BUILD)/tests/test_synth_x87.o: CFLAGS += -mfpmath=387 -fexcess-precision=fast
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(LIBS)
-	$(CC) $(LDFLAGS) -o $@ $< $(LINK_LIBS) $(LDLIBS) $(if $(filter $@,$(UI_TESTS)),$(UI_LIBS)) -lcmocka
+	$(CC) $(LDFLAGS) -o $@ $< $(if $(filter $@,$(SCENE_TESTS)),$(LINK_SCENE_HOST),$(LINK_LIBS)) $(LDLIBS) \
+	    $(if $(filter $@,$(UI_TESTS)),$(UI_LIBS)) -lcmocka
 
 # The editor window on the bundled demo; with no display, a contact sheet instead.
 run: all

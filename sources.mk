@@ -4,7 +4,8 @@
 #
 # The layers, lowest first; a layer includes only the headers of the layers below it:
 #   engine/            the demo runtime the players link (its own include path, -Iengine)
-#   scenes/            the bundled demo's scenes (engine headers only)
+#   scenes/            the bundled demo's C scenes (engine headers only; the players link
+#                      them, the editor builds them as any project's, at run time)
 #   editor/text/       what reads what users write: the parsers, diagnostics, shader expansion,
 #                      and the engine's editor half (a demo opened from files, kept live)
 #   editor/platform/   one file per backend (window, offscreen GL, watch, files, MIDI, HID, OSC)
@@ -16,7 +17,7 @@
 # out its code). Opening a demo and building its programs have one file per variant, as
 # GLFW has per platform: *_frozen.c here for the release, *_files.c in editor/text.
 ENGINE_SRC   := $(addprefix engine/,gl.c hlmath.c mesh.c noise.c params.c physics.c sim.c font.c spline.c \
-                  synth.c scene.c program.c demo.c project.c)
+                  synth.c scene.c scene_shader.c program.c demo.c project.c)
 PLAYER_SRC   := engine/program_frozen.c engine/demo_frozen.c
 # the release's unpacker: demo.exe's stub links it, the packer shares its model
 UNPACK_SRC   := engine/unpack.c
@@ -34,8 +35,10 @@ UI_SRC       := $(wildcard editor/ui/*.c editor/ui/*.cpp)
 # the engine's library for the editor: the runtime and the unpacker (the packer's tests)
 ENGINE_LIB_SRC := $(ENGINE_SRC) $(UNPACK_SRC)
 
-# the libraries, in link order (a library comes before those it calls)
-COMPONENTS   := ui export controls sound live text platform scenes engine
+# the editor's libraries, in link order (a library comes before those it calls). The scenes
+# are not among them: the editor builds a project's C scenes when it opens the project
+# (editor/live/cscene.c), the bundled demo's too; only the players link scenes/.
+COMPONENTS   := ui export controls sound live text platform engine
 
 print-%:
 	@echo $($*)

@@ -9,6 +9,7 @@
 #include "platform/fsio.h"
 #include "gl.h"
 #include "platform/offscreen.h"
+#include "live/cscene.h"
 
 static double median(double *v, int n)
 {
@@ -32,7 +33,7 @@ static void frames_at(int w, int h, int samples)
 {
     offscreen *o = offscreen_create(w, h, samples);
     demo_desc d = { .root = fsio_default_project(), .read = fsio_read, .width = w, .height = h };
-    demo *dm = o ? demo_open(&d) : NULL;
+    demo *dm = o ? cscene_demo_open(&d) : NULL;
     if (!dm) {
         offscreen_destroy(o);
         return;
@@ -71,7 +72,7 @@ int main(void)
     /* compile + link: opening the demo builds every program once */
     demo_desc d = { .root = fsio_default_project(), .read = fsio_read, .width = 640, .height = 360 };
     double t0 = clock_ms();
-    demo *dm = demo_open(&d);
+    demo *dm = cscene_demo_open(&d);
     double open_ms = clock_ms() - t0;
     if (!dm)
         return 1;
@@ -112,7 +113,7 @@ int main(void)
     }
     demo_close(dm);
     t0 = clock_ms();
-    dm = demo_open(&d);
+    dm = cscene_demo_open(&d);
     double reopen = clock_ms() - t0;
     t0 = clock_ms();
     frame(o, dm, demo_length(dm) * 0.74f); /* deep into the physics scene, first frame after opening */

@@ -19,6 +19,7 @@
 #include "sound/soundtrack.h"
 #include "synth.h"
 #include "text/project_ini.h"
+#include "live/cscene.h"
 
 #define HL_VERSION "0.1.0"
 
@@ -178,7 +179,7 @@ static int session_open(session *s, const opts *o)
         return EXIT_RUNTIME;
     s->pixels = malloc((size_t)o->w * (size_t)o->h * 4);
     demo_desc d = { .root = o->project, .read = fsio_read, .width = o->w, .height = o->h };
-    s->dm = s->pixels ? demo_open(&d) : NULL;
+    s->dm = s->pixels ? cscene_demo_open(&d) : NULL;
     if (!s->dm) {
         diag_error(NULL, 0, "cannot open the project in '%s'", o->project);
         session_close(s);
@@ -576,9 +577,9 @@ static int cmd_export(int argc, char **argv)
             return bad_usage("export takes one project directory, got a second: '%s'", argv[i]);
     }
     /* the players are built from hotloop's own sources, where the bundled demo lives */
-    e.src_root = fsio_default_project();
+    e.src_root = fsio_hotloop_dir();
     if (!e.project)
-        e.project = e.src_root;
+        e.project = fsio_default_project();
     return export_run(&e) ? EXIT_RUNTIME : EXIT_OK;
 }
 

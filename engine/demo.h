@@ -14,6 +14,13 @@ typedef struct demo_desc {
     hl_read_fn read;        /* the host's file reader */
     void *read_user;
     int width, height;      /* render size, for aspect and u_resolution */
+    const char *engine_shaders; /* the editor's: hotloop's own shaders (the fullscreen triangle, the
+                             * fade), used where the project has none of that name; NULL: none */
+    /* the editor's: the host's C scenes. The definition of scenes/CODE.c, or NULL: with *missing
+     * set when the project has no such file (a shader scene is looked for then), else after
+     * saying why it does not build. NULL: shader scenes only. */
+    const scene_def *(*scene_code)(void *user, const char *code, int *missing);
+    void *scene_user;
 } demo_desc;
 
 /* Reads project.ini and every scene's .ini, builds every program (the release: from its

@@ -59,8 +59,9 @@ demo *demo_open(const demo_desc *d)
         dm->proj.scenes[i].start = c->start = t;
         dm->proj.scenes[i].length = c->length = fs->length;
         t += fs->length;
-        c->def = scene_find(fs->name);
+        c->def = fs->def;
         c->name = fs->name;
+        c->code = fs->code;
         c->width = dm->width;
         c->height = dm->height;
         c->root = "";

@@ -12,8 +12,11 @@ struct demo {
     int count;
     int width, height;
     char root[256];
+    char engine_shaders[256];
     hl_read_fn read;
     void *read_user;
+    const scene_def *(*scene_code)(void *user, const char *code, int *missing);
+    void *scene_user;
     GLuint empty_vao;
     program fade;
 };

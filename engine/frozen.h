@@ -12,10 +12,13 @@
  *   u8 nkeys, then per key: float time; float value[n]; u8 mode (interp)
  * where n = param_components(type) and each float is param_float_pack's code: a short
  * decimal in 1 to 4 bytes, any other float in 5 (engine/params.h). */
+struct scene_def;
 typedef struct frozen_scene {
-    const char *name;            /* the scene_def of that name */
+    const char *name;            /* the scene's, on the timeline */
     float length;                /* seconds */
     const uint8_t *params;
+    const struct scene_def *def; /* what draws it: a C scene's scene_CODE, or scene_shader */
+    const char *code;            /* CODE (the shader scene draws shaders/CODE.frag) */
 } frozen_scene;
 
 /* A shader stage, include-expanded and minified, without the stage prelude (program.c

@@ -35,7 +35,13 @@ typedef struct program {
     GLint *param_loc;             /* one per parameter of the bound set, -1 if not a uniform */
     int nparam;
     double build_ms;              /* compile + link time of the last build attempt */
+    unsigned flags;               /* PROGRAM_*, set before the first build */
 } program;
+
+/* PROGRAM_SHADERTOY: a fragment stage that defines Shadertoy's mainImage(out vec4, in vec2) and no
+ * main gets their uniforms (iTime, iResolution, ...) and a main that calls it (the editor decides
+ * at each build, so a save may switch; the release has the decision frozen in its text) */
+enum { PROGRAM_SHADERTOY = 1 };
 
 /* the lines put before every shader of a stage: "#version 330 core" and VERTEX_SHADER,
  * GEOMETRY_SHADER or FRAGMENT_SHADER defined to 1 (the export strips them from the frozen

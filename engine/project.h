@@ -9,7 +9,9 @@
 #define PROJECT_SCENE_NAME_MAX 32
 
 typedef struct project_scene {
-    char name[PROJECT_SCENE_NAME_MAX]; /* scenes/NAME.ini, and the scene_def of that name */
+    char name[PROJECT_SCENE_NAME_MAX]; /* scenes/NAME.ini, and the scene's name on the timeline */
+    char code[PROJECT_SCENE_NAME_MAX]; /* what draws it: scenes/CODE.c or shaders/CODE.frag (CODE is
+                                        * NAME unless the project file names another) */
     float start, length;               /* seconds on the demo timeline */
     int line;                          /* source line in the project file */
 } project_scene;

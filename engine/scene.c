@@ -1,10 +1,38 @@
 /* scene: the services scene code is written against. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "diag.h"
 #include "scene.h"
 
+#ifndef HL_PLAYER
+void scene_shader_path(const scene_ctx *c, const char *name, char *out, size_t n)
+{
+    const char *root = c->root ? c->root : "";
+    snprintf(out, n, "%s%sshaders/%s", root, root[0] ? "/" : "", name);
+    if (!c->engine_shaders || !c->engine_shaders[0] || !c->read)
+        return;
+    size_t len;
+    char *text = c->read(c->read_user, out, &len);
+    if (text) {
+        free(text);
+        return;
+    }
+    char own[256];
+    snprintf(own, sizeof own, "%s/%s", c->engine_shaders, name); /* one of hotloop's own */
+    if ((text = c->read(c->read_user, own, &len))) {
+        free(text);
+        snprintf(out, n, "%s", own);
+    } /* else the project's path: the message names the file the user is missing */
+}
+#endif
+
 program *scene_program(scene_ctx *c, const char *vs, const char *gs, const char *fs)
+{
+    return scene_program_flags(c, vs, gs, fs, 0);
+}
+
+program *scene_program_flags(scene_ctx *c, const char *vs, const char *gs, const char *fs, unsigned flags)
 {
     if (c->nprogs >= SCENE_MAX_PROGRAMS) {
         diag_error(c->name, 0, "too many programs in one scene (max %d)", SCENE_MAX_PROGRAMS);
@@ -12,14 +40,14 @@ program *scene_program(scene_ctx *c, const char *vs, const char *gs, const char 
     }
     program *p = &c->progs[c->nprogs];
     memset(p, 0, sizeof *p);
+    p->flags = flags;
     const char *names[STAGE_COUNT] = { vs, gs, fs };
     for (int s = 0; s < STAGE_COUNT; s++)
         if (names[s])
 #ifdef HL_PLAYER /* the frozen shaders go by the name alone */
             memcpy(p->path[s], names[s], strlen(names[s]) + 1);
 #else
-            snprintf(p->path[s], sizeof p->path[s], "%s%sshaders/%s", c->root ? c->root : "",
-                     c->root && c->root[0] ? "/" : "", names[s]);
+            scene_shader_path(c, names[s], p->path[s], sizeof p->path[s]);
 #endif
     if (program_build(p, c->read, c->read_user)) {
         program_free(p);

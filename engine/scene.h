@@ -13,6 +13,15 @@
 
 #define SCENE_MAX_PROGRAMS 16
 
+/* The scene API's version. A C scene is built by hotloop into a shared object (editor/live/
+ * cscene.c) with HL_SCENE_SO defined, which records the version it was built against; one
+ * built against another is refused. A change to scene_def or scene_ctx, or to a service's
+ * signature, counts it up. */
+#define SCENE_API_VERSION 1
+#ifdef HL_SCENE_SO
+__attribute__((visibility("default"))) const int hotloop_scene_api = SCENE_API_VERSION;
+#endif
+
 typedef struct scene_ctx scene_ctx;
 
 typedef struct scene_def {
@@ -26,7 +35,8 @@ typedef struct scene_def {
 
 struct scene_ctx {
     const scene_def *def;
-    const char *name;
+    const char *name;          /* the scene's name in the project (scenes/NAME.ini) */
+    const char *code;          /* the name of what draws it: scenes/CODE.c or shaders/CODE.frag */
     char ini_path[256];
     param_set params;
     void *state;
@@ -40,6 +50,7 @@ struct scene_ctx {
     vec3 eye;
     vec4 clip;                 /* world-space clip plane (x,y,z,d): keep where dot(n,p)+d >= 0 */
     const char *root;          /* project directory */
+    const char *engine_shaders; /* the editor's: hotloop's own shaders, for names the project lacks */
     hl_read_fn read;
     void *read_user;
     GLuint empty_vao;          /* for attribute-less draws */
@@ -50,13 +61,19 @@ struct scene_ctx {
                                   simulation still had to go (0: the picture is exact) */
 };
 
-/* registry of the scenes compiled into this build (scenes/registry.c) */
-const scene_def *scene_find(const char *name);
-int scene_count(void);
-const scene_def *scene_at(int i);
+/* A C scene defines its scene_def as scene_CODE, for scenes/CODE.c:
+ *     const scene_def scene_tunnel = { .state_size = sizeof(tunnel), .init = init, .draw = draw };
+ * The editor finds it by that name in the scene's shared object; the release links it. */
+
+/* the scene a name with no C gets: shaders/CODE.frag over the whole picture (scene_shader.c) */
+extern const scene_def scene_shader;
 
 /* services for scene code */
 program *scene_program(scene_ctx *c, const char *vs, const char *gs, const char *fs); /* names in shaders/; NULL on error */
+/* the editor's: where shaders/NAME is: the project's, else hotloop's own (engine_shaders) */
+void scene_shader_path(const scene_ctx *c, const char *name, char *out, size_t n);
+/* the same with program flags (PROGRAM_SHADERTOY: the fragment may be a Shadertoy mainImage) */
+program *scene_program_flags(scene_ctx *c, const char *vs, const char *gs, const char *fs, unsigned flags);
 void scene_use(scene_ctx *c, const program *p);   /* binds it with the camera, time and parameter uniforms */
 void scene_model(scene_ctx *c, mat4 model);       /* u_model and u_normal_mat of the program in use */
 void scene_camera(scene_ctx *c, vec3 eye, vec3 target, vec3 up, float fovy_deg, float znear, float zfar);

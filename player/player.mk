@@ -16,14 +16,16 @@ PACK_BASE_WIN32 := 0x400000
 PACK_BASE_WIN64 := 0x140000000
 
 # what the release is made of (sources.mk): the engine's runtime, its frozen half, the scenes
+# (the export passes the project's C scenes as SCENES_SRC; their folders are on the include path)
 RELEASE_SRC := $(ENGINE_SRC) $(PLAYER_SRC) $(SCENES_SRC)
+SCENES_INC  := $(addprefix -I,$(sort $(patsubst %/,%,$(dir $(SCENES_SRC)))))
 
 # --- Win32: i686, -Os, no C runtime (docs/export.md has what each flag saves)
 WIN_CC      ?= i686-w64-mingw32-gcc
 # -mpreferred-stack-boundary=2: the 4-byte stack the Win32 ABI promises, realigned only where a
 # variable asks for more; -mtune=pentium4 and -fno-expensive-optimizations: measured, the
 # smallest packed file (docs/size.md)
-WIN_CFLAGS  := -std=c11 -Os -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -Iengine -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
+WIN_CFLAGS  := -std=c11 -Os -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) -Iengine $(SCENES_INC) -Wall -Wextra -Wshadow -Wno-unused-parameter $(WERROR) \
                -msse2 -mfpmath=sse -fno-math-errno -mpreferred-stack-boundary=2 -mtune=pentium4 \
                -fno-expensive-optimizations -ffunction-sections -fno-asynchronous-unwind-tables \
                -fno-unwind-tables -fno-stack-protector -fno-ident -mno-stack-arg-probe -fomit-frame-pointer \
@@ -100,7 +102,7 @@ $(RELEASE)/demo.exe: $(RELEASE)/stub.win32.o $(RELEASE)/unpack.win32.o $(RELEASE
 # --- Linux: the same frozen data and HL_PLAYER engine, drawn headless through EGL
 # with the platform files it needs (sources.mk), compiled here with the player's own flags
 LINUX_OBJ := $(patsubst %.c,$(RELEASE)/obj/linux/%.o,$(RELEASE_SRC) player/linux_main.c $(PLATFORM_PLAYER_SRC))
-LINUX_CFLAGS = $(CFLAGS) -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE)
+LINUX_CFLAGS = $(CFLAGS) -DHL_PLAYER -DHL_FROZEN_NAMES -I$(RELEASE) $(SCENES_INC)
 
 $(RELEASE)/obj/linux/%.o: %.c
 	@mkdir -p $(dir $@)

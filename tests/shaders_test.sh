@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# shaders_test: every shader of the bundled demo, after #include expansion, is valid
+# shaders_test: every shader of the bundled demo and hotloop's own, after #include expansion, is valid
 # GLSL 3.30 for glslangValidator (the Khronos reference front end).
 set -u
 build=${1:-build}
@@ -9,7 +9,7 @@ if ! command -v glslangValidator >/dev/null; then
     echo "0 passed, 1 failed"
     exit 1
 fi
-for f in shaders/*.vert shaders/*.geom shaders/*.frag; do
+for f in shaders/*.vert shaders/*.geom shaders/*.frag engine/shaders/*.vert engine/shaders/*.frag; do
     [ -f "$f" ] || continue
     case $f in *.vert) stage=vert ;; *.geom) stage=geom ;; *) stage=frag ;; esac
     if out=$("$build/hotloop" expand "$f" 2>&1 | glslangValidator --stdin -S "$stage" 2>&1); then

@@ -21,7 +21,7 @@ static void gpu_matches_cpu(void **state)
     offscreen *o = offscreen_create(N, N, 0);
     assert_non_null(o);
     program p = { 0 };
-    snprintf(p.path[STAGE_VERTEX], sizeof p.path[0], "shaders/fullscreen.vert");
+    snprintf(p.path[STAGE_VERTEX], sizeof p.path[0], "engine/shaders/fullscreen.vert");
     snprintf(p.path[STAGE_FRAGMENT], sizeof p.path[0], "tests/data/noise_probe.frag");
     assert_int_equal(program_build(&p, fsio_read, NULL), 0);
     GLuint vao;

@@ -19,7 +19,7 @@
 #include "platform/offscreen.h"
 #include "sim.h"
 /* the physics scene's own state (physics_state), to look at its simulation: its source under
- * another name, so the library's scene is the one that runs */
+ * another name, so the scene built from the project (editor/live/cscene.c) is the one that runs */
 #define scene_physics scene_physics_layout
 #include "../scenes/physics.c"
 #include "text/params_ini.h"
@@ -45,7 +45,7 @@ static int setup(void **state)
     if (!mkdtemp(root))
         return -1;
     char cmd[256];
-    snprintf(cmd, sizeof cmd, "cp -r project.ini scenes shaders %s/ && rm -f %s/scenes/*.c", root, root);
+    snprintf(cmd, sizeof cmd, "cp -r project.ini scenes shaders %s/ && cp engine/shaders/fade.frag %s/shaders/", root, root);
     if (system(cmd))
         return -1;
     lv = live_open(root, W, H);

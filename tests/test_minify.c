@@ -553,18 +553,24 @@ static int by_name(const void *a, const void *b) { return strcmp(*(char *const *
 static void test_demo_shaders(void **state)
 {
     (void)state;
-    DIR *d = opendir("shaders");
-    assert_non_null(d); /* run from the repository root */
+    /* the bundled demo's shaders and hotloop's own (the fade), as the export takes them */
+    static const char *const dirs[] = { "shaders", "engine/shaders" };
     char *names[128];
     int count = 0;
-    struct dirent *de;
-    while ((de = readdir(d)) && count < 128) {
-        minify_stage st;
-        const char *pre;
-        if (stage_of(de->d_name, &st, &pre))
-            names[count++] = strdup(de->d_name);
+    for (int k = 0; k < 2; k++) {
+        DIR *d = opendir(dirs[k]);
+        assert_non_null(d); /* run from the repository root */
+        struct dirent *de;
+        while ((de = readdir(d)) && count < 128) {
+            minify_stage st;
+            const char *pre;
+            char full[300];
+            snprintf(full, sizeof full, "%s/%s", dirs[k], de->d_name);
+            if (stage_of(de->d_name, &st, &pre))
+                names[count++] = strdup(full);
+        }
+        closedir(d);
     }
-    closedir(d);
     qsort(names, (size_t)count, sizeof *names, by_name);
     assert_true(count >= 10);
 
@@ -575,7 +581,7 @@ static void test_demo_shaders(void **state)
         minify_stage st;
         const char *pre;
         stage_of(names[i], &st, &pre);
-        snprintf(path, sizeof path, "shaders/%s", names[i]);
+        snprintf(path, sizeof path, "%s", names[i]);
         assert_int_equal(shader_expand(&src[i], path, pre, fsio_read, NULL), 0);
         assert_int_equal(minify_names_scan(map, src[i].text, src[i].len, st, 0, path), 0);
     }

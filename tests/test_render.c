@@ -14,6 +14,7 @@
 #include "platform/fsio.h"
 #include "platform/image.h"
 #include "platform/offscreen.h"
+#include "live/cscene.h"
 
 #define W 160
 #define H 90
@@ -33,7 +34,7 @@ static int setup(void **state)
     if (!off)
         return -1;
     demo_desc d = { .root = ".", .read = fsio_read, .width = W, .height = H };
-    dm = demo_open(&d);
+    dm = cscene_demo_open(&d);
     px = malloc(W * H * 4);
     px2 = malloc(W * H * 4);
     return dm && px && px2 ? 0 : -1;
@@ -141,12 +142,12 @@ static void seek_equals_play(void **state)
     float target = c->start + c->length * 0.55f;
 
     demo_desc d = { .root = ".", .read = fsio_read, .width = W, .height = H };
-    demo *fresh = demo_open(&d);
+    demo *fresh = cscene_demo_open(&d);
     assert_non_null(fresh);
     frame(fresh, target, px); /* a cold seek, straight to target */
     demo_close(fresh);
 
-    fresh = demo_open(&d);
+    fresh = cscene_demo_open(&d);
     assert_non_null(fresh);
     int steps = 0;
     for (float t = c->start; t < target; t += 1.0f / 30.0f, steps++)

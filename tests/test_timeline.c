@@ -7,7 +7,9 @@
 #include <cmocka.h>
 #include "live/timeline.h"
 
-static project_scene scenes[3] = { { "a", 0, 10, 1 }, { "b", 10, 5, 2 }, { "c", 15, 20, 3 } };
+static project_scene scenes[3] = { { .name = "a", .start = 0, .length = 10, .line = 1 },
+                                   { .name = "b", .start = 10, .length = 5, .line = 2 },
+                                   { .name = "c", .start = 15, .length = 20, .line = 3 } };
 static project proj = { .name = "p", .scenes = scenes, .count = 3, .length = 35 };
 
 static void advance_speed_and_end(void **state)

@@ -1,5 +1,7 @@
 /* build: the export's sixth step. Builds both players from frozen.c through make
  * (player/player.mk): demo.exe for Win32, packed by this very program, and demo for Linux. */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,15 +16,48 @@ int ex_build_players(exporter *x)
         return -1;
     }
     /* the players are packed by this very program */
-    char self[PATH_MAX] = "", cmd[4 * PATH_MAX];
+    char self[PATH_MAX] = "", cmd[10 * PATH_MAX];
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0 || strchr(self, '\'')) {
         diag_error(NULL, 0, "cannot find its own path to pack the players");
         return -1;
     }
     self[n] = 0;
-    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' PACKFLAGS='%s' >&2",
-             x->o->src_root, x->out, self, x->o->best ? "--best" : "");
+    /* the project's C scenes that its scenes use, each once, in name order (the link's order
+     * lays out the code): below hotloop's tree relative to it, elsewhere absolute */
+    char proj[PATH_MAX], src[PATH_MAX], scenes[4 * PATH_MAX] = "";
+    if (!realpath(x->root[0] ? x->root : ".", proj) || !realpath(x->o->src_root, src)) {
+        diag_error(x->root[0] ? x->root : ".", 0, "cannot resolve the project's path");
+        return -1;
+    }
+    size_t sl = strlen(src);
+    const char *rel = !strncmp(proj, src, sl) && (proj[sl] == '/' || !proj[sl]) ? proj + sl + (proj[sl] == '/') : NULL;
+    const char *order[EX_MAX_SCENES];
+    int norder = 0;
+    for (int i = 0; i < x->proj.count; i++) {
+        if (!x->c_scene[i])
+            continue;
+        int k = 0;
+        while (k < norder && strcmp(order[k], x->code[i]) < 0)
+            k++;
+        if (k < norder && !strcmp(order[k], x->code[i]))
+            continue;
+        memmove(order + k + 1, order + k, sizeof order[0] * (size_t)(norder - k));
+        order[k] = x->code[i];
+        norder++;
+    }
+    for (int k = 0; k < norder; k++) {
+        size_t used = strlen(scenes);
+        const char *base = rel ? rel : proj;
+        snprintf(scenes + used, sizeof scenes - used, "%s%s%sscenes/%s.c", k ? " " : "", base, base[0] ? "/" : "",
+                 order[k]);
+    }
+    if (strchr(proj, '\'') || strchr(proj, ' ')) {
+        diag_error(proj, 0, "the export needs a project path without quotes or blanks");
+        return -1;
+    }
+    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' PACKFLAGS='%s' "
+             "SCENES_SRC='%s' >&2", x->o->src_root, x->out, self, x->o->best ? "--best" : "", scenes);
     if (system(cmd) != 0) {
         diag_error(NULL, 0, "building the players failed (above)");
         return -1;

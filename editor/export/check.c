@@ -9,6 +9,7 @@
 #include "names.h"
 #include "platform/fsio.h"
 #include "platform/image.h"
+#include "live/cscene.h"
 
 /* the check's names are the release's */
 static const char *map_name(void *user, const char *name) { return ex_short_name(user, name); }
@@ -39,7 +40,7 @@ typedef struct frames {
 static int render_checks(exporter *x, offscreen *off, hl_read_fn read, frames *fr, int first, int count)
 {
     demo_desc d = { .root = x->root[0] ? x->root : ".", .read = read, .read_user = x, .width = fr->w, .height = fr->h };
-    demo *dm = demo_open(&d);
+    demo *dm = cscene_demo_open(&d);
     if (!dm)
         return -1;
     for (int i = first; i < first + count; i++) {

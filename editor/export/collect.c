@@ -6,16 +6,22 @@
 #include "diag.h"
 #include "export_internal.h"
 #include "platform/fsio.h"
+#include "text/demo_files.h"
 #include "text/path.h"
 
 static int add_shader(exporter *x, int stage, const char *path)
 {
-    char prefix[PATH_MAX + 16];
+    /* the project's shaders, and hotloop's own (engine/shaders): the release knows them by name */
+    char prefix[PATH_MAX + 16], own[PATH_MAX + 32];
     path_join(prefix, sizeof prefix, x->root, "shaders/");
+    path_join(own, sizeof own, fsio_hotloop_dir(), "engine/shaders/");
     size_t k = strlen(prefix);
     if (strncmp(path, prefix, k)) {
-        diag_error(path, 0, "the export takes shaders from %s only", prefix);
-        return -1;
+        k = strlen(own);
+        if (strncmp(path, own, k)) {
+            diag_error(path, 0, "the export takes shaders from %s only", prefix);
+            return -1;
+        }
     }
     for (int i = 0; i < x->nsh; i++) {
         if (!strcmp(x->sh[i].path, path) && x->sh[i].stage == stage)
@@ -38,11 +44,9 @@ static int add_shader(exporter *x, int stage, const char *path)
 
 int ex_collect_shaders(exporter *x, demo *dm)
 {
-    char path[PATH_MAX + 64];
-    path_join(path, sizeof path, x->root, "shaders/fullscreen.vert"); /* the fade (engine/demo.c) */
-    int err = add_shader(x, STAGE_VERTEX, path);
-    path_join(path, sizeof path, x->root, "shaders/fade.frag");
-    err |= add_shader(x, STAGE_FRAGMENT, path);
+    const program *fade = demo_fade_program(dm); /* the fade (engine/demo.c), the project's or hotloop's */
+    int err = add_shader(x, STAGE_VERTEX, fade->path[STAGE_VERTEX]);
+    err |= add_shader(x, STAGE_FRAGMENT, fade->path[STAGE_FRAGMENT]);
     for (int i = 0; i < demo_scene_count(dm); i++) {
         const scene_ctx *c = demo_scene(dm, i);
         for (int p = 0; p < c->nprogs; p++)

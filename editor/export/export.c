@@ -11,6 +11,7 @@
 #include "export_internal.h"
 #include "platform/fsio.h"
 #include "text/path.h"
+#include "live/cscene.h"
 
 /* "[3/6] minifying the shaders" */
 static void step(exporter *x, const char *fmt, ...) HL_PRINTF(2, 3);
@@ -73,8 +74,13 @@ int export_run(const export_opts *o)
     step(x, "opening the demo to find its shaders");
     off = offscreen_create(320, 180, 0);
     demo_desc d = { .root = o->project, .read = fsio_read, .width = 320, .height = 180 };
-    if (!off || !(dm = demo_open(&d)) || ex_collect_shaders(x, dm))
+    if (!off || !(dm = cscene_demo_open(&d)) || ex_collect_shaders(x, dm))
         goto done;
+    for (int i = 0; i < demo_scene_count(dm) && i < EX_MAX_SCENES; i++) {
+        const scene_ctx *c = demo_scene(dm, i);
+        snprintf(x->code[i], sizeof x->code[i], "%s", c->code);
+        x->c_scene[i] = c->def != &scene_shader;
+    }
     size_t before, after;
     step(x, "minifying the shaders");
     if (ex_minify_shaders(x, &before, &after))

@@ -49,6 +49,8 @@ typedef struct exporter {
     project proj;
     param_set ps[EX_MAX_SCENES];  /* each scene's parameters */
     ex_buf params[EX_MAX_SCENES]; /* and frozen, one blob per scene */
+    char code[EX_MAX_SCENES][PROJECT_SCENE_NAME_MAX]; /* what draws each scene (project_scene.code) */
+    int c_scene[EX_MAX_SCENES];   /* 1: scenes/CODE.c, linked into the players; 0: shaders/CODE.frag */
     minify_names *names;     /* the demo-wide renames of uniforms, attributes and varyings */
     char **pnames;           /* the parameters no shader has: "#index" in the release */
     int npnames;

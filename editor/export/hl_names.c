@@ -9,6 +9,7 @@
 #include "export_internal.h"
 #include "platform/fsio.h"
 #include "text/glsl.h"
+#include "text/path.h"
 
 void ex_names_add(ex_names *l, const char *name, size_t len)
 {
@@ -87,10 +88,14 @@ void ex_c_names(exporter *x, ex_names *l)
     for (int i = 0; i < x->proj.count; i++)
         for (int k = 0; k < x->ps[i].count; k++)
             ex_names_add(l, x->ps[i].items[k].name, strlen(x->ps[i].items[k].name));
-    static const char *const dirs[] = { "engine", "scenes", "player" };
+    /* hotloop's own C (engine, players) and the project's scenes */
+    static const char *const dirs[] = { "engine", "player" };
     for (size_t i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
         char base[PATH_MAX + 16];
         snprintf(base, sizeof base, "%s/%s", x->o->src_root, dirs[i]);
         ex_scan_hl_names(base, l);
     }
+    char scenes[PATH_MAX + 16];
+    path_join(scenes, sizeof scenes, x->root, "scenes");
+    ex_scan_hl_names(scenes[0] ? scenes : "scenes", l);
 }

@@ -15,6 +15,7 @@
 #include "platform/watch.h"
 #include "text/demo_files.h"
 #include "text/path.h"
+#include "cscene.h"
 
 #define LIVE_DEBOUNCE_MS 300.0
 #define LIVE_MSG_MAX 64
@@ -147,7 +148,7 @@ static int attach_demo(live *lv, demo *dm)
 static demo *open_demo(live *lv)
 {
     demo_desc d = { .root = lv->root, .read = fsio_read, .width = lv->width, .height = lv->height };
-    return demo_open(&d);
+    return cscene_demo_open(&d);
 }
 
 live *live_open(const char *root, int width, int height)

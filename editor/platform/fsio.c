@@ -80,3 +80,43 @@ int fsio_mkdir_p(const char *dir)
         return -1;
     return 0;
 }
+
+const char *fsio_hotloop_dir(void)
+{
+    static char dir[PATH_MAX + 32];
+    if (dir[0])
+        return dir;
+    const char *env = getenv("HOTLOOP_HOME");
+    char probe[PATH_MAX + 32];
+    if (env && env[0]) {
+        snprintf(dir, sizeof dir, "%s", env);
+        return dir;
+    }
+    char exe[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0)
+        return snprintf(dir, sizeof dir, "."), dir;
+    exe[n] = 0;
+    char *slash = strrchr(exe, '/');
+    if (slash)
+        *slash = 0;
+    /* installed: PREFIX/bin/hotloop beside PREFIX/share/hotloop */
+    snprintf(probe, sizeof probe, "%s/../share/hotloop/engine/scene.h", exe);
+    if (!access(probe, R_OK)) {
+        snprintf(dir, sizeof dir, "%s/../share/hotloop", exe);
+        return dir;
+    }
+    /* in its repository: build/hotloop, build/san/hotloop */
+    for (int up = 0; up < 4; up++) {
+        snprintf(probe, sizeof probe, "%s/engine/scene.h", exe);
+        if (!access(probe, R_OK)) {
+            snprintf(dir, sizeof dir, "%s", exe);
+            return dir;
+        }
+        slash = strrchr(exe, '/');
+        if (!slash || slash == exe)
+            break;
+        *slash = 0;
+    }
+    return snprintf(dir, sizeof dir, "."), dir;
+}

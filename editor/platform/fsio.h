@@ -10,5 +10,9 @@ char *fsio_read(void *user, const char *path, size_t *len);
  * written relative to the current directory when it is below it */
 const char *fsio_default_project(void);
 int fsio_mkdir_p(const char *dir);
+/* hotloop's own files (the scene API's headers in engine/, the engine's shaders in
+ * engine/shaders/, the players' sources, the new-project template): PREFIX/share/hotloop
+ * beside an installed binary, the repository beside a built one, or $HOTLOOP_HOME */
+const char *fsio_hotloop_dir(void);
 
 #endif

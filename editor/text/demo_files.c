@@ -22,8 +22,12 @@ static char *read_text(demo *dm, const char *path, size_t *len)
 
 static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
 {
-    c->def = scene_find(ps->name);
-    c->name = c->def ? c->def->name : ps->name;
+    c->name = ps->name;
+    c->code = ps->code;
+    int missing = 1;
+    c->def = dm->scene_code ? dm->scene_code(dm->scene_user, ps->code, &missing) : NULL;
+    if (!c->def && !missing)
+        return -1; /* its C does not build: said */
     c->start = ps->start;
     c->length = ps->length;
     c->width = dm->width;
@@ -32,13 +36,30 @@ static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
     c->read = dm->read;
     c->read_user = dm->read_user;
     c->empty_vao = dm->empty_vao;
+    c->engine_shaders = dm->engine_shaders;
     char rel[128];
     snprintf(rel, sizeof rel, "scenes/%s.ini", ps->name);
     path_join(c->ini_path, sizeof c->ini_path, dm->root, rel);
     if (!c->def) {
+        /* no C: a shader scene, if the project has its fragment */
+        char frag[256];
+        snprintf(rel, sizeof rel, "shaders/%s.frag", ps->code);
+        path_join(frag, sizeof frag, dm->root, rel);
+        size_t n;
+        char *text = dm->read(dm->read_user, frag, &n);
+        if (text)
+            c->def = &scene_shader;
+        free(text);
+    }
+    if (!c->def) {
         char project_path[256];
         path_join(project_path, sizeof project_path, dm->root, "project.ini");
-        diag_error(project_path, ps->line, "no scene named '%s' is compiled into this build", ps->name);
+        if (strcmp(ps->code, ps->name))
+            diag_error(project_path, ps->line, "scene '%s': no code named '%s': neither scenes/%s.c nor "
+                       "shaders/%s.frag is there", ps->name, ps->code, ps->code, ps->code);
+        else
+            diag_error(project_path, ps->line, "no scene '%s': neither scenes/%s.c nor shaders/%s.frag is there",
+                       ps->name, ps->code, ps->code);
         return -1;
     }
     size_t len;
@@ -61,8 +82,11 @@ demo *demo_open(const demo_desc *d)
     if (!dm)
         return NULL;
     snprintf(dm->root, sizeof dm->root, "%s", d->root && strcmp(d->root, ".") ? d->root : "");
+    snprintf(dm->engine_shaders, sizeof dm->engine_shaders, "%s", d->engine_shaders ? d->engine_shaders : "");
     dm->read = d->read;
     dm->read_user = d->read_user;
+    dm->scene_code = d->scene_code;
+    dm->scene_user = d->scene_user;
     dm->width = d->width > 0 ? d->width : 640;
     dm->height = d->height > 0 ? d->height : 360;
 
@@ -78,8 +102,10 @@ demo *demo_open(const demo_desc *d)
         goto fail;
 
     gl.GenVertexArrays(1, &dm->empty_vao);
-    path_join(dm->fade.path[STAGE_VERTEX], sizeof dm->fade.path[0], dm->root, "shaders/fullscreen.vert");
-    path_join(dm->fade.path[STAGE_FRAGMENT], sizeof dm->fade.path[0], dm->root, "shaders/fade.frag");
+    scene_ctx where = { .root = dm->root, .engine_shaders = dm->engine_shaders, .read = dm->read,
+                        .read_user = dm->read_user };
+    scene_shader_path(&where, "fullscreen.vert", dm->fade.path[STAGE_VERTEX], sizeof dm->fade.path[0]);
+    scene_shader_path(&where, "fade.frag", dm->fade.path[STAGE_FRAGMENT], sizeof dm->fade.path[0]);
     int failed = program_build(&dm->fade, dm->read, dm->read_user) != 0;
 
     dm->scenes = calloc((size_t)dm->proj.count, sizeof *dm->scenes);
@@ -209,13 +235,16 @@ static void reload_project(demo *dm, const char *path, demo_reload *r)
         r->reopen = 1;
     } else {
         for (int i = 0; i < fresh.count; i++)
-            if (strcmp(fresh.scenes[i].name, dm->proj.scenes[i].name))
+            if (strcmp(fresh.scenes[i].name, dm->proj.scenes[i].name) ||
+                strcmp(fresh.scenes[i].code, dm->proj.scenes[i].code))
                 r->reopen = 1;
         if (!r->reopen) {
             project_free(&dm->proj);
             dm->proj = fresh;
             memset(&fresh, 0, sizeof fresh);
             for (int i = 0; i < dm->count; i++) {
+                dm->scenes[i].name = dm->proj.scenes[i].name; /* the old project's strings are gone */
+                dm->scenes[i].code = dm->proj.scenes[i].code;
                 dm->scenes[i].start = dm->proj.scenes[i].start;
                 dm->scenes[i].length = dm->proj.scenes[i].length;
             }
@@ -254,3 +283,61 @@ int demo_file_changed(demo *dm, const char *path, demo_reload *out)
         *out = r;
     return ours;
 }
+
+/* a scene's code replaced in place: its parameters and place on the timeline stay, its state
+ * and programs are the new code's. The new code starts from a fresh state; the old one is
+ * released only once the new one's init succeeded, so a failing init keeps the old code. */
+int demo_swap_code(demo *dm, const char *code, const scene_def *def)
+{
+    int swapped = 0;
+    for (int i = 0; i < dm->count; i++) {
+        scene_ctx *c = &dm->scenes[i];
+        if (!c->code || strcmp(c->code, code))
+            continue;
+        const scene_def *old_def = c->def;
+        void *old_state = c->state;
+        program old_progs[SCENE_MAX_PROGRAMS];
+        int old_n = c->nprogs;
+        memcpy(old_progs, c->progs, sizeof old_progs);
+        memset(c->progs, 0, sizeof c->progs);
+        c->nprogs = 0;
+        c->def = def;
+        c->state = calloc(1, def->state_size ? def->state_size : 1);
+        int failed = !c->state || (def->init && def->init(c) != 0);
+        /* put back whichever side goes, to release it with its own code */
+        void *new_state = c->state;
+        program new_progs[SCENE_MAX_PROGRAMS];
+        int new_n = c->nprogs;
+        memcpy(new_progs, c->progs, sizeof new_progs);
+        if (failed) {
+            if (def->release && new_state)
+                def->release(c);
+        } else {
+            c->def = old_def;
+            c->state = old_state;
+            memcpy(c->progs, old_progs, sizeof old_progs);
+            c->nprogs = old_n;
+            if (old_def && old_def->release && old_state)
+                old_def->release(c);
+        }
+        for (int p = 0; p < (failed ? new_n : old_n); p++)
+            program_free(failed ? &new_progs[p] : &old_progs[p]);
+        free(failed ? new_state : old_state);
+        if (failed) {
+            c->def = old_def;
+            c->state = old_state;
+            memcpy(c->progs, old_progs, sizeof old_progs);
+            c->nprogs = old_n;
+            diag_report(DIAG_NOTE, c->name, 0, 0, "the new code did not start: the last good code stays");
+        } else {
+            c->def = def;
+            c->state = new_state;
+            memcpy(c->progs, new_progs, sizeof new_progs);
+            c->nprogs = new_n;
+            swapped++;
+        }
+    }
+    return swapped;
+}
+
+const program *demo_fade_program(const demo *dm) { return &dm->fade; }

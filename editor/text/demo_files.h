@@ -23,4 +23,12 @@ int demo_file_changed(demo *dm, const char *path, demo_reload *out); /* 1 if the
 /* 1 if some program of the project was built from `path` */
 int demo_uses_file(const demo *dm, const char *path);
 
+/* The code of every scene that runs CODE is replaced by def (a C scene built again): each
+ * scene keeps its parameters, its new state starts from zero and def->init runs; the old
+ * code's release runs once the new init succeeded, else the old code stays (said). Returns
+ * the number of scenes swapped. */
+int demo_swap_code(demo *dm, const char *code, const scene_def *def);
+/* the fade's program, as built (its paths: the project's fade shaders, or hotloop's own) */
+const program *demo_fade_program(const demo *dm);
+
 #endif

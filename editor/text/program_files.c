@@ -3,15 +3,61 @@
  * on success, compiler logs reported as path:line:col through diag. The editor's names
  * map (engine/names.h) lives here too. The release builds from frozen pieces instead
  * (engine/program_frozen.c). */
+#include <ctype.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "clock.h"
 #include "diag.h"
 #include "names.h"
 #include "program_internal.h"
+#include "program_files.h"
 #include "shader.h"
 
 static const char *const stage_name[STAGE_COUNT] = { "vertex", "geometry", "fragment" };
+
+const char program_shadertoy_prelude[] =
+    "uniform float iTime;\n"
+    "uniform float iTimeDelta;\n"
+    "uniform int iFrame;\n"
+    "uniform vec3 iResolution;\n"
+    "uniform vec4 iMouse;\n"
+    "out vec4 hl_frag_color;\n"
+    "void mainImage(out vec4 fragColor, in vec2 fragCoord);\n"
+    "void main() { mainImage(hl_frag_color, gl_FragCoord.xy); }\n";
+
+/* 1 where the identifier `name` is followed by "(" somewhere outside comments */
+static int calls_or_defines(const char *t, const char *name)
+{
+    size_t n = strlen(name);
+    for (const char *p = t; *p; p++) {
+        if (p[0] == '/' && p[1] == '/') {
+            while (*p && *p != '\n')
+                p++;
+            if (!*p)
+                break;
+        } else if (p[0] == '/' && p[1] == '*') {
+            const char *e = strstr(p + 2, "*/");
+            if (!e)
+                break;
+            p = e + 1;
+        } else if (!strncmp(p, name, n) && (p == t || !(isalnum((unsigned char)p[-1]) || p[-1] == '_'))) {
+            const char *q = p + n;
+            if (isalnum((unsigned char)*q) || *q == '_')
+                continue;
+            while (*q == ' ' || *q == '\t' || *q == '\n' || *q == '\r')
+                q++;
+            if (*q == '(')
+                return 1;
+        }
+    }
+    return 0;
+}
+
+int program_is_shadertoy(const char *text)
+{
+    return calls_or_defines(text, "mainImage") && !calls_or_defines(text, "main");
+}
 
 static const char *(*name_map)(void *user, const char *name);
 static void *name_user;
@@ -63,6 +109,16 @@ int program_build(program *p, hl_read_fn read, void *user)
         if (shader_expand(&src[s], p->path[s], program_prelude[s], read, user)) {
             ok = 0;
             break;
+        }
+        if (s == STAGE_FRAGMENT && (p->flags & PROGRAM_SHADERTOY) && program_is_shadertoy(src[s].text)) {
+            /* Shadertoy's mainImage: its uniforms and a main that calls it go first */
+            char prelude[1024];
+            snprintf(prelude, sizeof prelude, "%s%s", program_prelude[s], program_shadertoy_prelude);
+            shader_src_free(&src[s]);
+            if (shader_expand(&src[s], p->path[s], prelude, read, user)) {
+                ok = 0;
+                break;
+            }
         }
         sh[s] = gl.CreateShader(program_stage_type[s]);
         const char *text = src[s].text;

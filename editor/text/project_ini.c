@@ -108,10 +108,28 @@ static void project_add_scene(project_parser *pp, const char *name, const char *
             params_ini_error(s, line, "duplicate scene '%s' (first on line %d)", name, p->scenes[i].line);
             return;
         }
+    /* "SECONDS" or "SECONDS CODE": CODE's C or shader under this scene's name */
+    char num[64];
+    const char *code = value;
+    while (*code && *code != ' ' && *code != '\t')
+        code++;
+    size_t n = (size_t)(code - value);
+    while (*code == ' ' || *code == '\t')
+        code++;
+    if (n >= sizeof num)
+        n = sizeof num - 1;
+    memcpy(num, value, n);
+    num[n] = 0;
     float len;
-    if (!params_parse_number(value, &len)) {
+    if (!params_parse_number(num, &len)) {
         params_ini_error(s, line, "scene '%s': length '%s' is not a number of seconds", name,
-                         params_shown(shown, sizeof shown, value));
+                         params_shown(shown, sizeof shown, num));
+        return;
+    }
+    if (*code && !params_is_identifier(code)) {
+        params_ini_error(s, line, "scene '%s': bad code name '%s' after the length: the name of another "
+                         "scene's C or shader (scenes/CODE.c or shaders/CODE.frag)", name,
+                         params_shown(shown, sizeof shown, code));
         return;
     }
     if (!(len > 0.0f)) {
@@ -132,6 +150,7 @@ static void project_add_scene(project_parser *pp, const char *name, const char *
     project_scene *sc = &p->scenes[p->count++];
     memset(sc, 0, sizeof *sc);
     strcpy(sc->name, name);
+    strcpy(sc->code, *code ? code : name);
     sc->length = len;
     sc->line = line;
 }
