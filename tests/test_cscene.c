@@ -101,7 +101,8 @@ typedef struct swaps { demo *dm; int n; double ms; } swaps;
 static void on_swap(void *user, const char *code, const scene_def *def, double ms)
 {
     swaps *s = user;
-    s->n += demo_swap_code(s->dm, code, def);
+    if (def)
+        s->n += demo_swap_code(s->dm, code, def);
     s->ms = ms;
 }
 

@@ -649,6 +649,8 @@ int cscene_poll(cscene_lib *l, cscene_swap_fn swap, void *user)
         report_log(b);
         know(l, b);
         entry *e = b->ok ? NULL : load(l, b);
+        if (!e)
+            swap(user, b->code, NULL, b->ms);
         if (e) {
             /* the older builds of this code go once the swap has released them */
             entry *old = e->next, **link = &e->next;
@@ -718,7 +720,10 @@ cscene_lib *cscene_for(const char *root)
 {
     static struct { char root[PATH_LEN]; cscene_lib *lib; } libs[8];
     static int n;
-    const char *r = root && strcmp(root, ".") ? root : "";
+    char r[PATH_LEN];
+    snprintf(r, sizeof r, "%s", root && strcmp(root, ".") ? root : "");
+    for (size_t k = strlen(r); k > 1 && r[k - 1] == '/';)
+        r[--k] = 0; /* spelled as the live core spells it */
     for (int i = 0; i < n; i++)
         if (!strcmp(libs[i].root, r))
             return libs[i].lib;

@@ -36,10 +36,10 @@ const scene_def *cscene_lookup(void *user, const char *code, int *missing);
  * when the file is one of the C scenes' sources. */
 int cscene_file_changed(cscene_lib *l, const char *path);
 
-/* Builds that finished since the last call: for each one that built and loaded, `swap` is
- * called with the scene's code name and its new definition (the old one stays valid until
- * the swap returns); a build that failed has reported why. Returns the number finished.
- * `ms` receives how long each build took. */
+/* Builds that finished since the last call: for each, `swap` is called with the scene's code
+ * name and its new definition (the old one stays valid until the swap returns), or NULL for
+ * a build that failed (it has said why), and how long the build took. Returns the number
+ * finished. */
 typedef void (*cscene_swap_fn)(void *user, const char *code, const scene_def *def, double ms);
 int cscene_poll(cscene_lib *l, cscene_swap_fn swap, void *user);
 /* builds running now (the window keeps waking while any is) */

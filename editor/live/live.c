@@ -44,6 +44,7 @@ typedef struct live_msg {
 } live_msg;
 
 struct live {
+    double now_ms;             /* of the live_update running */
     demo *dm;
     watch *w;
     live_file_fn file_hook;
@@ -400,6 +401,12 @@ static int reload_file(live *lv, const char *path, double now_ms)
     size_t len = 0;
     char *text = scene >= 0 ? fsio_read(NULL, path, &len) : NULL;
     lv->tag = path;
+    if (cscene_file_changed(cscene_for(lv->root), path)) {
+        /* a C scene's source: built in the background, swapped in when it is done (live_update) */
+        lv->tag = NULL;
+        free(text);
+        return 1;
+    }
     demo_reload r;
     int ours = demo_file_changed(lv->dm, path, &r);
     if (!ours && lv->file_hook) {
@@ -522,9 +529,35 @@ void live_set_file_hook(live *lv, live_file_fn fn, void *user)
     lv->file_hook_user = user;
 }
 
+/* a C scene's build finished: its new code in place, or the errors said and the last good code kept */
+static void on_code(void *user, const char *code, const scene_def *def, double ms)
+{
+    live *lv = user;
+    char rel[64], path[256];
+    snprintf(rel, sizeof rel, "scenes/%s.c", code);
+    path_join(path, sizeof path, lv->root, rel);
+    int ok = def && demo_swap_code(lv->dm, code, def) > 0;
+    if (ok) {
+        clear_messages(lv, path);
+        lv->tag = path;
+        diag_info("reload %s ok %.0f ms", path, ms);
+        lv->tag = NULL;
+    } else {
+        diag_report(DIAG_NOTE, path, 0, 0, "reload failed in %.0f ms: the last good code stays", ms);
+        lv->status.failures++;
+    }
+    snprintf(lv->status.last_file, sizeof lv->status.last_file, "%s", path);
+    lv->status.last_ok = ok;
+    lv->status.last_ms = ms;
+    lv->status.last_at_ms = lv->now_ms;
+    lv->status.reloads++;
+}
+
 int live_update(live *lv, double now_ms)
 {
     int reloaded = 0;
+    lv->now_ms = now_ms;
+    reloaded += cscene_poll(cscene_for(lv->root), on_code, lv);
     lv->nchanged = 0;
     if (lv->w)
         watch_poll(lv->w, on_change, lv);
