@@ -1,6 +1,8 @@
 /* main: the `hotloop` command. Subcommands open the live editor window, render
  * frames headless (EGL), print the project's timeline, make a contact sheet, and
  * expand shaders for validation. */
+#include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +31,7 @@ static const char usage[] =
     "usage: hotloop COMMAND [options]\n"
     "\n"
     "commands:\n"
+    "  new DIR              starts a project in DIR (new or empty): a shader scene, a C scene, a song\n"
     "  edit [DIR] [--size WxH] [--time T] [--loop A:B] [--paused] [--no-audio]\n"
     "       [--midi-raw PATH] [--hid-raw PATH:SIZE] [--osc-port [ADDR:]N] [--no-osc] [--no-midi] [--no-hid]\n"
     "                       the live editor window on the project in DIR (default: the bundled demo):\n"
@@ -603,6 +606,66 @@ static int cmd_expand(int argc, char **argv)
     return EXIT_OK;
 }
 
+/* hotloop new DIR: a project that works at once, from hotloop's template */
+static int cmd_new(int argc, char **argv)
+{
+    if (argc == 3 && (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h"))) {
+        fputs("usage: hotloop new DIR\n"
+              "  starts a project in DIR (new or empty): project.ini, a shader scene (plasma), a C scene\n"
+              "  (orbit), their parameters, a short song and a .gitignore for build/ (docs/scenes.md)\n", stdout);
+        return EXIT_OK;
+    }
+    if (argc != 3 || argv[2][0] == '-')
+        return bad_usage("new takes one directory: hotloop new DIR%s", "");
+    const char *dir = argv[2];
+    int st = fsio_dir_state(dir);
+    if (st == 2 || st == -2) {
+        diag_error(dir, 0, "%s: hotloop new starts a project in a new or empty directory (nothing was changed)",
+                   st == 2 ? "not empty" : "not a directory");
+        return EXIT_RUNTIME;
+    }
+    if (st < 0) {
+        diag_error(dir, 0, "cannot read: %s", strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    char from[PATH_MAX], failed[PATH_MAX] = "";
+    snprintf(from, sizeof from, "%s/template", fsio_hotloop_dir());
+    if (fsio_copy_tree(from, dir, failed, sizeof failed)) {
+        diag_error(failed, 0, "cannot write: %s", strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    /* the project is named after its directory */
+    char ini[PATH_MAX + 16], name[PROJECT_NAME_MAX];
+    snprintf(ini, sizeof ini, "%s/project.ini", dir);
+    const char *base = strrchr(dir, '/');
+    base = base && base[1] ? base + 1 : dir;
+    size_t k = 0;
+    for (const char *c = base; *c && *c != '/' && k + 1 < sizeof name; c++)
+        name[k++] = (*c >= 32 && *c != ';' && *c != '#') ? *c : '_';
+    name[k] = 0;
+    size_t len = 0;
+    char *text = fsio_read(NULL, ini, &len);
+    char *at = text ? strstr(text, "@NAME@") : NULL;
+    if (at) {
+        size_t out_len = len - 6 + strlen(name);
+        char *out = malloc(out_len + 1);
+        if (out) {
+            size_t pre = (size_t)(at - text);
+            memcpy(out, text, pre);
+            memcpy(out + pre, name, strlen(name));
+            memcpy(out + pre + strlen(name), at + 6, len - pre - 6);
+            if (fsio_write(ini, out, out_len))
+                diag_error(ini, 0, "cannot write: %s", strerror(errno));
+            free(out);
+        }
+    }
+    free(text);
+    diag_info("new project '%s' in %s: scenes plasma (shaders/plasma.frag) and orbit (scenes/orbit.c), song.txt\n"
+              "  hotloop edit %s      the live editor\n"
+              "  hotloop export %s    demo.exe", name, dir, dir, dir);
+    return EXIT_OK;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
@@ -615,6 +678,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "expand"))
         return cmd_expand(argc, argv);
+    if (!strcmp(argv[1], "new"))
+        return cmd_new(argc, argv);
     if (!strcmp(argv[1], "export"))
         return cmd_export(argc, argv);
     if (!strcmp(argv[1], "pack"))

@@ -7,9 +7,10 @@
 #include "export_internal.h"
 #include "platform/fsio.h"
 #include "text/demo_files.h"
+#include "text/program_files.h"
 #include "text/path.h"
 
-static int add_shader(exporter *x, int stage, const char *path)
+static int add_shader(exporter *x, int stage, const char *path, unsigned flags)
 {
     /* the project's shaders, and hotloop's own (engine/shaders): the release knows them by name */
     char prefix[PATH_MAX + 16], own[PATH_MAX + 32];
@@ -39,20 +40,30 @@ static int add_shader(exporter *x, int stage, const char *path)
     snprintf(s->name, sizeof s->name, "%s", path + k);
     snprintf(s->path, sizeof s->path, "%s", path);
     s->stage = stage;
-    return shader_expand(&s->src, path, program_prelude[stage], fsio_read, NULL);
+    if (shader_expand(&s->src, path, program_prelude[stage], fsio_read, NULL))
+        return -1;
+    if (stage == STAGE_FRAGMENT && (flags & PROGRAM_SHADERTOY) && program_is_shadertoy(s->src.text)) {
+        /* as the editor builds it (program_files.c): Shadertoy's uniforms and main after the
+         * stage prelude, so the release holds them too */
+        char prelude[1024];
+        snprintf(prelude, sizeof prelude, "%s%s", program_prelude[stage], program_shadertoy_prelude);
+        shader_src_free(&s->src);
+        return shader_expand(&s->src, path, prelude, fsio_read, NULL);
+    }
+    return 0;
 }
 
 int ex_collect_shaders(exporter *x, demo *dm)
 {
     const program *fade = demo_fade_program(dm); /* the fade (engine/demo.c), the project's or hotloop's */
-    int err = add_shader(x, STAGE_VERTEX, fade->path[STAGE_VERTEX]);
-    err |= add_shader(x, STAGE_FRAGMENT, fade->path[STAGE_FRAGMENT]);
+    int err = add_shader(x, STAGE_VERTEX, fade->path[STAGE_VERTEX], 0);
+    err |= add_shader(x, STAGE_FRAGMENT, fade->path[STAGE_FRAGMENT], 0);
     for (int i = 0; i < demo_scene_count(dm); i++) {
         const scene_ctx *c = demo_scene(dm, i);
         for (int p = 0; p < c->nprogs; p++)
             for (int s = 0; s < STAGE_COUNT; s++)
                 if (c->progs[p].path[s][0])
-                    err |= add_shader(x, s, c->progs[p].path[s]);
+                    err |= add_shader(x, s, c->progs[p].path[s], c->progs[p].flags);
     }
     return err ? -1 : 0;
 }

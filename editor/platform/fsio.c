@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <dirent.h>
 #include <unistd.h>
 #include "fsio.h"
 
@@ -119,4 +120,68 @@ const char *fsio_hotloop_dir(void)
         *slash = 0;
     }
     return snprintf(dir, sizeof dir, "."), dir;
+}
+
+int fsio_write(const char *path, const void *data, size_t len)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return -1;
+    int bad = fwrite(data, 1, len, f) != len;
+    bad |= fclose(f) != 0;
+    return bad ? -1 : 0;
+}
+
+int fsio_dir_state(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return errno == ENOENT ? 0 : errno == ENOTDIR ? -2 : -1;
+    int n = 0;
+    struct dirent *de;
+    while ((de = readdir(d)))
+        if (strcmp(de->d_name, ".") && strcmp(de->d_name, ".."))
+            n++;
+    closedir(d);
+    return n ? 2 : 1;
+}
+
+int fsio_copy_tree(const char *from, const char *to, char *failed, size_t n)
+{
+    DIR *d = opendir(from);
+    if (!d) {
+        snprintf(failed, n, "%s", from);
+        return -1;
+    }
+    if (fsio_mkdir_p(to)) {
+        snprintf(failed, n, "%s", to);
+        closedir(d);
+        return -1;
+    }
+    int rc = 0;
+    struct dirent *de;
+    while (!rc && (de = readdir(d))) {
+        if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, ".."))
+            continue;
+        char src[PATH_MAX], dst[PATH_MAX];
+        snprintf(src, sizeof src, "%s/%s", from, de->d_name);
+        snprintf(dst, sizeof dst, "%s/%s", to, de->d_name);
+        struct stat st;
+        if (stat(src, &st)) {
+            snprintf(failed, n, "%s", src);
+            rc = -1;
+        } else if (S_ISDIR(st.st_mode)) {
+            rc = fsio_copy_tree(src, dst, failed, n);
+        } else {
+            size_t len = 0;
+            char *data = fsio_read(NULL, src, &len);
+            if (!data || fsio_write(dst, data, len)) {
+                snprintf(failed, n, "%s", data ? dst : src);
+                rc = -1;
+            }
+            free(data);
+        }
+    }
+    closedir(d);
+    return rc;
 }
