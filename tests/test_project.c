@@ -137,11 +137,16 @@ static void test_errors_fixture(void **state)
     /* the good lines still count */
     assert_string_equal(p.name, "Test");
     assert_true(p.tempo == 0.0f);
-    assert_int_equal(p.count, 2);
+    assert_int_equal(p.count, 3);
     assert_string_equal(p.scenes[0].name, "intro");
+    assert_string_equal(p.scenes[0].code, "intro"); /* no CODE: the scene's own name */
     assert_true(p.scenes[0].length == 48.0f); /* the duplicate did not replace it */
     assert_string_equal(p.scenes[1].name, "outro");
-    assert_true(p.scenes[1].start == 48.0f && p.length == 54.0f);
+    assert_true(p.scenes[1].start == 48.0f);
+    /* NAME = SECONDS CODE: another scene's code under this name */
+    assert_string_equal(p.scenes[2].name, "coda");
+    assert_string_equal(p.scenes[2].code, "outro");
+    assert_true(p.scenes[2].length == 2.0f && p.length == 56.0f);
     project_free(&p);
 }
 
