@@ -415,14 +415,15 @@ static void advance(editor *e, double dt)
     e->au_t = tl->t;
 }
 
-/* the demo's picture: where it goes on screen, in framebuffer pixels (GL's y up) */
-typedef struct placement { int x, y, w, h; } placement;
+/* the demo's picture: where it goes on screen, in framebuffer pixels (GL's y up), and the
+ * same in UI units (r) */
+typedef struct placement { int x, y, w, h; ui_rect r; } placement;
 
 static placement place(editor *e, ui_rect vp, int fb_h, float scale)
 {
     int pw = e->o->width > 0 ? e->o->width : 640, ph = e->o->height > 0 ? e->o->height : 360;
     ui_rect r = panels_fit(vp, pw, ph);
-    placement p = { (int)(r.x * scale + 0.5f), 0, (int)(r.w * scale + 0.5f), (int)(r.h * scale + 0.5f) };
+    placement p = { (int)(r.x * scale + 0.5f), 0, (int)(r.w * scale + 0.5f), (int)(r.h * scale + 0.5f), r };
     p.y = fb_h - (int)((r.y + r.h) * scale + 0.5f);
     if (p.w < 1)
         p.w = 1;
@@ -504,6 +505,7 @@ static void frame(editor *e, double now, double dt, int *first)
                            low ? GL_LINEAR : GL_NEAREST);
         gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
     }
+    panels_picture(pn, pl.r); /* after demo_frame: a crash in this frame shows in it */
     ui_render();
     window_swap(e->win);
     if (*first) {

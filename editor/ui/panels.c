@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "controls/controls.h"
+#include "live/cscene.h"
 #include "panels.h"
 #include "sound/soundtrack.h"
 
@@ -434,6 +435,28 @@ void panels_timeline(panels *p, ui_rect r, int flags)
     ui_clip_pop();
 #undef TX
     ui_window_end();
+}
+
+/* --- over the picture */
+
+void panels_picture(panels *p, ui_rect r)
+{
+    demo *dm = live_demo(p->lv);
+    int s = project_scene_at(demo_project(dm), (float)p->tl->t, NULL);
+    const char *why = s >= 0 && s < demo_scene_count(dm) ? cscene_crashed(demo_scene(dm, s)->def) : NULL;
+    if (!why)
+        return;
+    /* the project's paths relative to it, as in the messages */
+    char text[1024];
+    size_t rl = p->root ? strlen(p->root) : 0, n = 0;
+    while (*why && n + 1 < sizeof text) {
+        if (rl && !strncmp(why, p->root, rl) && why[rl] == '/')
+            why += rl + 1;
+        else
+            text[n++] = *why++;
+    }
+    text[n] = 0;
+    ui_overlay_text(r, COL_ERROR, text);
 }
 
 /* --- status and messages */

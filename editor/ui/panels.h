@@ -1,6 +1,7 @@
 /* panels: the editor window's panels on top of ui.h: parameters (a widget per
- * parameter), the timeline strip, status and messages, and the layout that places
- * them around the demo's viewport. Called between ui_frame_begin and ui_render. */
+ * parameter), the timeline strip, status and messages, a crashed scene's message over
+ * the picture, and the layout that places them around the demo's viewport. Called
+ * between ui_frame_begin and ui_render. */
 #ifndef HL_PANELS_H
 #define HL_PANELS_H
 
@@ -54,6 +55,9 @@ void panels_params(panels *p, ui_rect r, int flags);
 void panels_timeline(panels *p, ui_rect r, int flags);
 void panels_status(panels *p, ui_rect r, int flags);
 void panels_messages(panels *p, ui_rect r, int flags);
+/* over the picture (r: where it is on screen), after the frame is drawn: the message of the
+ * scene under the playhead when its code crashed, for as long as it stays stopped */
+void panels_picture(panels *p, ui_rect r);
 /* closes a gesture once no widget is held any more; call after the panels */
 void panels_end_frame(panels *p);
 

@@ -96,4 +96,9 @@ float ui_line_height(void);
 void ui_clip_push(float x0, float y0, float x1, float y1);
 void ui_clip_pop(void);
 
+/* a note over everything, panels included: text on a dark box in r's top left corner, wrapped
+ * to r's width and clipped to r (screen coordinates); any time between ui_frame_begin and
+ * ui_render, inside a window or not */
+void ui_overlay_text(ui_rect r, uint32_t color, const char *text);
+
 #endif

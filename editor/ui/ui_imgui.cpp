@@ -262,3 +262,18 @@ void ui_clip_push(float x0, float y0, float x1, float y1)
 }
 
 void ui_clip_pop(void) { ImGui::GetWindowDrawList()->PopClipRect(); }
+
+void ui_overlay_text(ui_rect r, uint32_t color, const char *text)
+{
+    const float margin = 8.0f, pad = 4.0f; // the box inside r, the text inside the box
+    float wrap = r.w - 2 * (margin + pad);
+    if (wrap < 1.0f)
+        wrap = 1.0f;
+    ImVec2 at = v2(r.x + margin + pad, r.y + margin + pad), size = ImGui::CalcTextSize(text, NULL, false, wrap);
+    ImDrawList *dl = ImGui::GetForegroundDrawList();
+    dl->PushClipRect(v2(r.x, r.y), v2(r.x + r.w, r.y + r.h), true);
+    dl->AddRectFilled(v2(at.x - pad, at.y - pad), v2(at.x + size.x + pad, at.y + size.y + pad), IM_COL32(0, 0, 0, 210),
+                      3.0f);
+    dl->AddText(NULL, 0.0f, at, color, text, NULL, wrap);
+    dl->PopClipRect();
+}
