@@ -156,6 +156,35 @@ bench: export $(BENCHES)
 clean:
 	rm -rf build
 
+# make install [PREFIX=/usr/local] [DESTDIR=]: the hotloop command, and in share/hotloop what it
+# reads at run time (fsio_hotloop_dir): the engine (the scene API for C scenes, the engine's
+# shaders), what the players are built from with a Makefile of its own (player/release.mk: only
+# `make players`, player.mk's rules), the template of `hotloop new`, and the bundled demo as
+# share/hotloop/demo (the default project). Installs the binary as built; builds it only if stale.
+PREFIX     ?= /usr/local
+INST_SHARE  = $(DESTDIR)$(PREFIX)/share/hotloop
+# the Linux player's platform files and the headers player/linux_main.c includes of them
+INST_PLATFORM := $(PLATFORM_PLAYER_SRC) editor/platform/image.h editor/platform/offscreen.h
+.PHONY: install uninstall
+install: $(HOTLOOP)
+	install -d $(DESTDIR)$(PREFIX)/bin $(addprefix $(INST_SHARE)/,engine/shaders player editor/platform \
+	    template demo/scenes demo/shaders)
+	install -m 755 $(HOTLOOP) $(DESTDIR)$(PREFIX)/bin/hotloop
+	install -m 644 $(wildcard engine/*.c engine/*.h) $(INST_SHARE)/engine
+	install -m 644 $(wildcard engine/shaders/*) $(INST_SHARE)/engine/shaders
+	install -m 644 $(wildcard player/*) $(INST_SHARE)/player
+	install -m 644 $(INST_PLATFORM) $(INST_SHARE)/editor/platform
+	install -m 644 sources.mk $(INST_SHARE)
+	install -m 644 player/release.mk $(INST_SHARE)/Makefile
+	cp -R template/. $(INST_SHARE)/template
+	install -m 644 project.ini $(INST_SHARE)/demo
+	cp -R scenes/. $(INST_SHARE)/demo/scenes
+	cp -R shaders/. $(INST_SHARE)/demo/shaders
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/hotloop
+	rm -rf $(INST_SHARE)
+
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
 
 # keep test objects (they are not intermediate files to delete)

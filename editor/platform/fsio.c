@@ -1,4 +1,5 @@
 /* fsio: POSIX file access for the editor host. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -38,7 +39,13 @@ char *fsio_read(void *user, const char *path, size_t *len)
 const char *fsio_default_project(void)
 {
     static char dir[PATH_MAX];
-    char exe[PATH_MAX], cwd[PATH_MAX], probe[PATH_MAX + 16];
+    char exe[PATH_MAX], cwd[PATH_MAX], probe[PATH_MAX + 32];
+    /* installed (make install): the bundled demo is PREFIX/share/hotloop/demo */
+    snprintf(probe, sizeof probe, "%s/demo/project.ini", fsio_hotloop_dir());
+    if (!access(probe, R_OK) && realpath(fsio_hotloop_dir(), exe)) {
+        snprintf(dir, sizeof dir, "%.*s/demo", PATH_MAX - 8, exe);
+        return dir;
+    }
     ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (n <= 0)
         return ".";
