@@ -1,7 +1,9 @@
 /* bench_reload: reload latency, from the save of a shader to the end of the first
  * frame drawn with the new program, p50 and p95 over 50 saves, beside the compile +
  * link time of that program: the difference is hotloop's own overhead (the watch,
- * the read, the hash, the bookkeeping). Figures, printed, never asserted. */
+ * the read, the hash, the bookkeeping). Then the same for a C scene: from the save of
+ * scenes/physics.c (the largest bundled scene) to the first frame its new code draws,
+ * p50 and p90 over 20 saves, with the compiler it used. Figures, printed, never asserted. */
 #define _DEFAULT_SOURCE
 #include <stdio.h>
 #include <stdlib.h>
@@ -116,6 +118,53 @@ int main(void)
            pct(drawn, SAVES, 0.5), pct(drawn, SAVES, 0.95), pct(idle, 10, 0.5));
     printf("  hotloop overhead    p50 %7.2f ms   (live_update less compile + link; %.1f frames per save)\n",
            pct(upd, SAVES, 0.5) - pct(build, SAVES, 0.5), (double)frames / SAVES);
+    free(src);
+
+    /* a C scene: the save builds it in the background, the frame after the build draws it */
+    enum { CSAVES = 20 };
+    snprintf(path, sizeof path, "%s/scenes/physics.c", root);
+    snprintf(tmp, sizeof tmp, "%s.tmp-bench", path);
+    src = fsio_read(NULL, path, &len);
+    double clat[CSAVES], cbuild[CSAVES];
+    int physics = 2;
+    for (int i = 0; i < CSAVES && src; i++) {
+        const scene_def *old = demo_scene(dm, physics)->def;
+        FILE *f = fopen(tmp, "wb");
+        /* new code each time (a comment would not do: the build cache keys the preprocessed text) */
+        fprintf(f, "%s\nint hl_bench_save_%d(void);\nint hl_bench_save_%d(void) { return %d; }\n", src, i, i, i);
+        fclose(f);
+        double t0 = clock_ms();
+        rename(tmp, path);
+        for (;;) {
+            live_update(lv, clock_ms());
+            offscreen_bind(off);
+            demo_frame(dm, 98.0f);
+            gl.Finish();
+            if (demo_scene(dm, physics)->def != old)
+                break;
+            if (clock_ms() - t0 > 20000.0) {
+                fprintf(stderr, "bench_reload: C save %d never arrived\n", i);
+                return 1;
+            }
+            usleep(2000);
+        }
+        clat[i] = clock_ms() - t0;
+        cbuild[i] = live_get_status(lv)->last_ms;
+    }
+    if (src) {
+        char cc[128] = "cc";
+        FILE *v = popen("${HOTLOOP_CC:-cc} --version 2>/dev/null", "r");
+        if (v && fgets(cc, sizeof cc, v))
+            cc[strcspn(cc, "\n")] = 0;
+        if (v)
+            pclose(v);
+        qsort(clat, CSAVES, sizeof clat[0], cmp);
+        qsort(cbuild, CSAVES, sizeof cbuild[0], cmp);
+        printf("C scene reload, save to first frame with the new code (%d saves of scenes/physics.c, %s):\n", CSAVES, cc);
+        printf("  save -> new frame   p50 %7.1f ms   p90 %7.1f ms\n", pct(clat, CSAVES, 0.5), pct(clat, CSAVES, 0.9));
+        printf("  build (background)  p50 %7.1f ms   p90 %7.1f ms   (preprocess, compile, link, -O1)\n",
+               pct(cbuild, CSAVES, 0.5), pct(cbuild, CSAVES, 0.9));
+    }
     free(src);
     live_close(lv);
     offscreen_destroy(off);

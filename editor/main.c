@@ -54,7 +54,7 @@ static const char usage[] =
     "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n"
     "  export [DIR] [--out OUTDIR] [--budget BYTES] [--best]\n"
     "                       freezes the project into OUTDIR/demo.exe (Win32, no C runtime, packed) and\n"
-    "                       OUTDIR/demo (Linux, for checks), default build/release; prints where\n"
+    "                       OUTDIR/demo (Linux, for checks), default DIR/build/release; prints where\n"
     "                       the bytes go; fails over the budget (default 128k; 64k, 4096, ...);\n"
     "                       --best: packs tighter, searching the packer's contexts (minutes)\n"
     "  import-midi FILE.mid [--out SONG.txt]\n"

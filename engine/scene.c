@@ -48,6 +48,18 @@ program *scene_program_flags(scene_ctx *c, const char *vs, const char *gs, const
             memcpy(p->path[s], names[s], strlen(names[s]) + 1);
 #else
             scene_shader_path(c, names[s], p->path[s], sizeof p->path[s]);
+    /* new code of the scene: the old code's program of the same files is this one, already
+     * built (its sources are watched as they were) */
+    for (int i = 0; i < c->nreuse; i++) {
+        program *o = &c->reuse[i];
+        if (!o->id || o->flags != flags || memcmp(o->path, p->path, sizeof p->path))
+            continue;
+        *p = *o;
+        memset(o, 0, sizeof *o);
+        program_bind_params(p, &c->params);
+        c->nprogs++;
+        return p;
+    }
 #endif
     if (program_build(p, c->read, c->read_user)) {
         program_free(p);

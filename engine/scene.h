@@ -51,6 +51,8 @@ struct scene_ctx {
     vec4 clip;                 /* world-space clip plane (x,y,z,d): keep where dot(n,p)+d >= 0 */
     const char *root;          /* project directory */
     const char *engine_shaders; /* the editor's: hotloop's own shaders, for names the project lacks */
+    program *reuse;            /* the editor's, while new code replaces old: the old code's programs, */
+    int nreuse;                /* taken over by scene_program when built from the same files */
     hl_read_fn read;
     void *read_user;
     GLuint empty_vao;          /* for attribute-less draws */

@@ -253,8 +253,13 @@ static int init(scene_ctx *c)
     params_clone(&s->seen, &c->params); /* out of memory: empty, so any edit simulates again */
 #endif
     /* run the whole scene once so every checkpoint exists: any later seek then costs
-     * at most 30 steps (~8 ms) instead of a re-simulation from the start */
-    sim_seek(s->sim, (int)(c->length / SIM_DT) + 1);
+     * at most 30 steps (~8 ms) instead of a re-simulation from the start. Not when the
+     * editor swaps new code in (live_steps is set by then): its frames simulate the way
+     * there, so a save is on screen at once */
+#ifndef HL_PLAYER
+    if (!c->live_steps)
+#endif
+        sim_seek(s->sim, (int)(c->length / SIM_DT) + 1);
     return 0;
 }
 

@@ -44,6 +44,7 @@ touch "$tmp/plain"
 expect "new: refuses a file" 1 "not a directory" "$hl" new "$tmp/plain"
 mkdir -p "$tmp/empty"
 expect "new: takes an empty directory" 0 "new project 'empty'" "$hl" new "$tmp/empty"
+expect "new: a place that cannot be written" 1 "cannot write" "$hl" new /proc/hl-new-test/x
 expect "new: --help" 0 "usage: hotloop new DIR" "$hl" new --help
 expect "new: one directory" 2 "new takes one directory" "$hl" new
 

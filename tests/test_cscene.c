@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 #include <cmocka.h>
+#include <EGL/egl.h>
 #include "tests/lib/diag_msgs.h"
 #include "clock.h"
 #include "gl.h"
@@ -50,8 +51,17 @@ static void put_scene(int level, const char *extra)
     put("scenes/t.c",
         "#include \"scene.h\"\n"
         "#include \"t_helper.h\"\n"
-        "typedef struct { int h; } st;\n"
-        "static int init(scene_ctx *c) { ((st *)c->state)->h = scene_param(c, \"gain\"); return 0; }\n"
+        "typedef struct { int h; gpu_mesh m; } st;\n"
+        "static int init(scene_ctx *c)\n"
+        "{\n"
+        "    st *s = c->state;\n"
+        "    mesh_data m = mesh_sphere(&(mesh_desc){ .slices = 8, .stacks = 4 });\n"
+        "    s->m = mesh_upload(&m);\n"
+        "    mesh_free(&m);\n"
+        "    s->h = scene_param(c, \"gain\");\n"
+        "    return scene_program(c, \"fullscreen.vert\", NULL, \"fade.frag\") ? 0 : -1;\n"
+        "}\n"
+        "static void release(scene_ctx *c) { mesh_release(&((st *)c->state)->m); }\n"
         "static void draw(scene_ctx *c, float t)\n"
         "{\n"
         "    float g = scene_f(c, ((st *)c->state)->h) * %d.0f / 255.0f * HELPER;\n"
@@ -59,7 +69,7 @@ static void put_scene(int level, const char *extra)
         "    gl.ClearColor(g, g, g, 1);\n"
         "    gl.Clear(GL_COLOR_BUFFER_BIT);\n"
         "}\n"
-        "const scene_def scene_t = { .state_size = sizeof(st), .init = init, .draw = draw };\n",
+        "const scene_def scene_t = { .state_size = sizeof(st), .init = init, .draw = draw, .release = release };\n",
         level, extra ? extra : "");
 }
 
@@ -156,9 +166,9 @@ static void test_draws_swaps_and_survives(void **state)
     put_scene(200, "int broken = ;");
     cscene_file_changed(l, src);
     assert_true(wait_build(l, &s));
-    if (!has_msg(DIAG_ERROR, src, 8, "expected expression"))
+    if (!has_msg(DIAG_ERROR, src, 17, "expected expression"))
         dump_msgs();
-    assert_true(has_msg(DIAG_ERROR, src, 8, "expected expression"));
+    assert_true(has_msg(DIAG_ERROR, src, 17, "expected expression"));
     assert_int_equal(grey(dm), 32);
 
     /* a crash in draw: the scene stops, said with its name and the function, the process goes on */
@@ -180,6 +190,92 @@ static void test_draws_swaps_and_survives(void **state)
     assert_true(wait_build(l, &s));
     assert_null(cscene_crashed(demo_scene(dm, 0)->def));
     assert_int_equal(grey(dm), 64); /* 128 * HELPER 0.5 */
+    demo_close(dm);
+}
+
+static long rss_kb(void)
+{
+    long pages = 0, resident = 0;
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (f) {
+        if (fscanf(f, "%ld %ld", &pages, &resident) != 2)
+            resident = 0;
+        fclose(f);
+    }
+    return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+/* the GL name the driver hands out next (Mesa does not hand out deleted names again) */
+static GLuint next_buffer(void)
+{
+    GLuint b = 0;
+    gl.GenBuffers(1, &b);
+    gl.DeleteBuffers(1, &b);
+    return b;
+}
+
+/* of the buffer and vertex array names handed out in [a, b), those still alive (the
+ * engine's GL table has no glIs*: the test asks EGL for them) */
+static int alive(GLuint a, GLuint b)
+{
+    typedef unsigned char (*is_fn)(GLuint);
+    is_fn is_buffer = (is_fn)eglGetProcAddress("glIsBuffer");
+    is_fn is_vao = (is_fn)eglGetProcAddress("glIsVertexArray");
+    assert_non_null(is_buffer);
+    assert_non_null(is_vao);
+    int n = 0;
+    for (GLuint i = a; i < b; i++)
+        n += (is_buffer(i) == 1) + (is_vao(i) == 1);
+    return n;
+}
+
+/* 10,000 swaps of new code, each releasing the old code's meshes, programs and state, and
+ * 100 loads of a built scene (dlopen, swap, dlclose): memory and GL objects stay flat */
+static void test_reloads_stay_flat(void **state)
+{
+    (void)state;
+    put_scene(128, NULL);
+    demo_desc d = { .root = root, .read = fsio_read, .width = W, .height = H };
+    demo *dm = cscene_demo_open(&d);
+    assert_non_null(dm);
+    const scene_def *def = demo_scene(dm, 0)->def;
+    for (int i = 0; i < 100; i++) /* warm: the allocator's and the driver's pools */
+        assert_int_equal(demo_swap_code(dm, "t", def), 1);
+    long rss0 = rss_kb();
+    GLuint name0 = next_buffer();
+    for (int i = 0; i < 10000; i++)
+        assert_int_equal(demo_swap_code(dm, "t", def), 1);
+    long grew = rss_kb() - rss0;
+    GLuint name1 = next_buffer();
+    int live = alive(name0, name1);
+    print_message("  10,000 swaps: RSS %+ld kB, %u GL names handed out, %d of them alive\n", grew, name1 - name0, live);
+    assert_true(grew < 2048);
+    assert_true(name1 > name0 + 10000); /* each swap made its mesh */
+    assert_true(live <= 3);             /* and only the last one's lives */
+    assert_int_equal(grey(dm), 64);     /* 128 * HELPER (0.5 since the test before) */
+
+    /* full reloads, alternating two builds that the cache holds */
+    cscene_lib *l = cscene_for(root);
+    swaps s = { .dm = dm };
+    for (int v = 0; v < 2; v++) {
+        put_scene(v ? 64 : 128, NULL);
+        cscene_file_changed(l, src);
+        assert_true(wait_build(l, &s));
+    }
+    rss0 = rss_kb();
+    name0 = next_buffer();
+    for (int i = 0; i < 100; i++) {
+        put_scene(i % 2 ? 64 : 128, NULL);
+        cscene_file_changed(l, src);
+        assert_true(wait_build(l, &s));
+    }
+    grew = rss_kb() - rss0;
+    name1 = next_buffer();
+    live = alive(name0, name1);
+    print_message("  100 loads: RSS %+ld kB, %u GL names handed out, %d of them alive\n", grew, name1 - name0, live);
+    assert_true(grew < 4096);
+    assert_true(live <= 3);
+    assert_int_equal(grey(dm), 32);
     demo_close(dm);
 }
 
@@ -231,6 +327,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_draws_swaps_and_survives, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_reloads_stay_flat, setup, teardown),
         cmocka_unit_test_setup_teardown(test_refusals, setup, teardown),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);

@@ -56,7 +56,7 @@ int export_run(const export_opts *o)
     if (o->out)
         snprintf(out, sizeof out, "%s", o->out);
     else
-        snprintf(out, sizeof out, "%s/build/release", o->src_root);
+        path_join(out, sizeof out, x->root[0] ? x->root : ".", "build/release"); /* the project's own build/ */
     /* make runs in the source tree: the output path must not depend on the current directory */
     char cwd[PATH_MAX];
     if (fsio_mkdir_p(out) || (out[0] != '/' && !getcwd(cwd, sizeof cwd))) {

@@ -338,7 +338,7 @@ static void build_run(cscene_lib *l, build *b)
     snprintf(depfile, sizeof depfile, "%s/%s.%d.d", l->cache, b->code, (int)getpid());
     /* the editor's own float model (no fast math, errno-free math) so that frames match the
      * release's; PIC for the shared object; the scene API's include path alone, and the project's */
-    const char *flags[] = { "-std=c11", "-O2", "-g", "-fPIC", "-fno-math-errno", "-D_POSIX_C_SOURCE=200809L",
+    const char *flags[] = { "-std=c11", "-O1", "-g", "-fPIC", "-fno-math-errno", "-D_POSIX_C_SOURCE=200809L",
                             "-DHL_SCENE_SO", "-Wall", "-Wextra", "-Wno-unused-parameter",
                             "-fdiagnostics-color=never", "-fno-diagnostics-show-caret" };
     enum { NFLAGS = sizeof flags / sizeof flags[0] };

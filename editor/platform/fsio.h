@@ -6,8 +6,8 @@
 
 /* reads a whole file, NUL-terminated; NULL if it cannot be read */
 char *fsio_read(void *user, const char *path, size_t *len);
-/* the bundled demo's directory: the parent of the directory holding this binary,
- * written relative to the current directory when it is below it */
+/* the bundled demo's directory: an install's share/hotloop/demo, else the repository the
+ * binary was built in (written relative to the current directory when it is below it) */
 const char *fsio_default_project(void);
 int fsio_mkdir_p(const char *dir);
 /* hotloop's own files (the scene API's headers in engine/, the engine's shaders in

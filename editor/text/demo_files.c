@@ -300,10 +300,17 @@ int demo_swap_code(demo *dm, const char *code, const scene_def *def)
         int old_n = c->nprogs;
         memcpy(old_progs, c->progs, sizeof old_progs);
         memset(c->progs, 0, sizeof c->progs);
+        GLuint old_id[SCENE_MAX_PROGRAMS];
+        for (int p = 0; p < old_n; p++)
+            old_id[p] = old_progs[p].id;
         c->nprogs = 0;
         c->def = def;
+        c->reuse = old_progs; /* programs of the same files carry over: no compile, no first-draw cost */
+        c->nreuse = old_n;
         c->state = calloc(1, def->state_size ? def->state_size : 1);
         int failed = !c->state || (def->init && def->init(c) != 0);
+        c->reuse = NULL;
+        c->nreuse = 0;
         /* put back whichever side goes, to release it with its own code */
         void *new_state = c->state;
         program new_progs[SCENE_MAX_PROGRAMS];
@@ -312,6 +319,13 @@ int demo_swap_code(demo *dm, const char *code, const scene_def *def)
         if (failed) {
             if (def->release && new_state)
                 def->release(c);
+            /* the programs the new code took over go back to the old */
+            for (int q = 0; q < new_n; q++)
+                for (int p = 0; p < old_n; p++)
+                    if (new_progs[q].id && new_progs[q].id == old_id[p] && !old_progs[p].id) {
+                        old_progs[p] = new_progs[q];
+                        memset(&new_progs[q], 0, sizeof new_progs[q]);
+                    }
         } else {
             c->def = old_def;
             c->state = old_state;
