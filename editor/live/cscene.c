@@ -349,6 +349,7 @@ static void build_run(cscene_lib *l, build *b)
     for (char *tok = strtok(extra, " "); tok && nx < 16; tok = strtok(NULL, " "))
         xv[nx++] = tok;
 
+    /* the compiler, its mode, the flags and the include paths: both runs start alike */
     char *argv[64];
     int n = 0;
     argv[n++] = l->cc;
@@ -359,6 +360,7 @@ static void build_run(cscene_lib *l, build *b)
         argv[n++] = xv[i];
     argv[n++] = api_inc;
     argv[n++] = proj_inc;
+    const int common = n;
     argv[n++] = "-MD";
     argv[n++] = "-MF";
     argv[n++] = depfile;
@@ -387,15 +389,8 @@ static void build_run(cscene_lib *l, build *b)
     }
     char tmp[PATH_LEN + 128];
     snprintf(tmp, sizeof tmp, "%s.%d.tmp", b->so, (int)getpid());
-    n = 0;
-    argv[n++] = l->cc;
-    argv[n++] = "-shared";
-    for (int i = 0; i < NFLAGS; i++)
-        argv[n++] = (char *)flags[i];
-    for (int i = 0; i < nx; i++)
-        argv[n++] = xv[i];
-    argv[n++] = api_inc;
-    argv[n++] = proj_inc;
+    argv[1] = "-shared";
+    n = common;
     argv[n++] = b->src;
     argv[n++] = "-o";
     argv[n++] = tmp;
