@@ -4,7 +4,13 @@
 
 #include <stdint.h>
 
-/* writes RGBA (top row first); 0 on success, else prints why and returns -1 */
+/* writes RGBA (top row first) as a PNG; 0, or -1 with errno saying why, printing nothing. A
+ * file is written beside path and renamed over it once whole and closed, so a failure (a
+ * full disk) leaves what was at path and no partial file; what exists and is no regular
+ * file (a device or FIFO: /dev/stdout) is written in place. */
+int image_save_png(const char *path, const uint8_t *rgba, int w, int h);
+/* the same, and on failure prints "PATH: error: cannot write PATH: REASON" to stderr (for
+ * the Linux player and tests, where diag is not there) */
 int image_write_png(const char *path, const uint8_t *rgba, int w, int h);
 /* reads a PNG into malloc'd RGBA; NULL if missing or unreadable */
 uint8_t *image_read_png(const char *path, int *w, int *h);

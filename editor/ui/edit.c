@@ -2,6 +2,7 @@
  * write-back), the timeline, keys, panels, then the demo at the timeline's t drawn
  * into a framebuffer sized to the viewport and blitted there under the panels. */
 #include <GLFW/glfw3.h>
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -104,11 +105,14 @@ static void screenshot(const target *t, const char *root, double time, char *not
     char dir[4096], path[4200];
     snprintf(dir, sizeof dir, "%s/build/screenshots", root);
     snprintf(path, sizeof path, "%s/t%08.3f.png", dir, time);
-    if (fsio_mkdir_p(dir) == 0 && image_write_png(path, px, t->w, t->h) == 0) {
+    /* image_save_png writes beside path and renames: a full disk leaves no half picture */
+    if (fsio_mkdir_p(dir) == 0 && image_save_png(path, px, t->w, t->h) == 0) {
         diag_info("hotloop: screenshot %s (%dx%d)", path, t->w, t->h);
         snprintf(note, note_size, "screenshot %.400s (%dx%d)", path, t->w, t->h);
     } else {
-        snprintf(note, note_size, "screenshot failed: cannot write %.400s", path);
+        const char *why = strerror(errno);
+        diag_error(NULL, 0, "cannot write %s: %s", path, why);
+        snprintf(note, note_size, "screenshot failed: cannot write %.300s: %.120s", path, why);
     }
     free(px);
 }
