@@ -16,7 +16,7 @@ CXXFLAGS += -std=c++11 $(OPT) -g -Wall -Wextra $(WERROR) -Iengine $(EDITOR_INC) 
 LDLIBS  += -lEGL -lOpenGL -linih -lm -pthread
 # the editor window: GLFW and Dear ImGui (pkg-config runs at link time, after deps.sh)
 # controllers: ALSA sequencer (MIDI), hidapi (HID), liblo (OSC)
-# Standard MIDI File import: libsmf, whose header needs glib's include path
+# libsmf (whose header needs glib's include path): the MIDI import test writes its files with it
 UI_LIBS  = $(shell pkg-config --libs imgui glfw3 alsa hidapi-hidraw liblo) -lstdc++ \
            $(shell pkg-config --libs smf 2>/dev/null || echo -lsmf -lglib-2.0)
 UI_CFLAGS = $(shell pkg-config --cflags imgui glfw3)
@@ -73,7 +73,8 @@ $(BUILD)/%.o: %.c | $(DEPS_OK)
 
 # the editor's rooms, the tests and the benches see editor/ too; the engine and the scenes do not
 $(BUILD)/editor/%.o $(BUILD)/tests/%.o $(BUILD)/bench/%.o: CFLAGS += $(EDITOR_INC) -I.
-$(BUILD)/editor/sound/midi_import.o: CFLAGS += $(SMF_CFLAGS)
+# the MIDI import test writes its files with libsmf (a writer other than hotloop's own)
+$(BUILD)/tests/test_midi.o: CFLAGS += $(SMF_CFLAGS)
 # the C scenes the editor builds get its sanitizers too (they run inside it)
 $(BUILD)/editor/live/cscene.o: CFLAGS += -DHL_SCENE_CFLAGS='"$(SCENE_SAN)"'
 $(BUILD)/editor/live/cscene.o: Makefile
@@ -130,7 +131,7 @@ san: $(DEPS_OK)
 	@$(MAKE) --no-print-directory BUILD=build/san SAN=1 OPT=-O1 all $(patsubst $(BUILD)/%,build/san/%,$(TESTS))
 
 # the fuzz targets (tests/fuzz_*.c) link only the libraries of what they parse
-FUZZ_COMPONENTS := export controls live text platform engine
+FUZZ_COMPONENTS := export controls sound live text platform engine
 FUZZERS := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/fuzz_*.c))
 $(BUILD)/tests/fuzz_%: $(BUILD)/tests/fuzz_%.o $(foreach c,$(FUZZ_COMPONENTS),$(call lib_of,$(c)))
 	$(CC) -fsanitize=fuzzer,address,undefined -o $@ $< \

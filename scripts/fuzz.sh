@@ -25,6 +25,7 @@ for src in tests/fuzz_*.c; do
         fuzz_minify) seeds="shaders/*.vert shaders/*.frag shaders/*.geom shaders/*.glsl tests/data/*.frag" ;;
         fuzz_song) seeds="scenes/song.txt" ;;
         fuzz_pack) seeds="tests/data/*.frag" ;;
+        fuzz_midi_import) seeds="tests/data/*.mid" ;;
         *) seeds="" ;;
     esac
     for s in $seeds; do [ -f "$s" ] && cp "$s" "$corpus/"; done

@@ -3,8 +3,8 @@
 # directory given (default: build), then the fuzzers for $FUZZ_SECONDS seconds each
 # if set, and prints one summary line "N passed, N failed" over all of them.
 # Two lanes share the machine's two cores: the long export test (wine) and the fuzzers
-# run beside everything else; each test's report is printed in a fixed order at the end
-# of its lane, so the output reads the same whatever finished first.
+# run beside everything else. The main lane's reports are printed as each test ends; the
+# other lane's after it, so the output reads the same whatever finished first.
 set -u
 [ $# -gt 0 ] || set -- build
 work=$(mktemp -d)
@@ -33,6 +33,10 @@ run_one() {
         [ "$f" -ne 0 ] || [ "$rc" -ne 0 ] && sed 's/^/    /' "$log"
         printf "  %-32s %d ok, %d failing (%d s)\n" "$name" "$p" "$f" $((SECONDS - t0))
     } >>"$work/$lane.report"
+    if [ "$lane" = lane0 ]; then # as it happens
+        cat "$work/lane0.report"
+        : >"$work/lane0.report"
+    fi
     echo "$p $f $name" >>"$work/$lane.tally"
 }
 
@@ -52,7 +56,7 @@ lane1() {
 lane0() {
     export XVFB_FIRST=90
     for build in "$@"; do
-        echo "$build:" >>"$work/lane0.report"
+        echo "$build:"
         for t in "$build"/tests/test_*; do
             [ -x "$t" ] || continue
             case $t in *.o|*.d) continue ;; esac
@@ -71,7 +75,6 @@ lane0() {
 lane1 "$@" &
 lane1_pid=$!
 lane0 "$@"
-cat "$work/lane0.report"
 wait "$lane1_pid"
 echo "export and fuzzers:"
 cat "$work/lane1.report"

@@ -52,7 +52,7 @@ static int measure(exporter *x, export_sizes *s)
     char **by_len = NULL;
     int rc = -1;
     if (!f || pack_load_pe(f, len, &im, err, sizeof err)) {
-        diag_error(path, 0, f ? err : "cannot read the built player");
+        diag_error(path, 0, "%s", f ? err : "cannot read the built player");
         goto done;
     }
     s->linked = (long)len;
