@@ -5,8 +5,12 @@
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdarg.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
+#include <arpa/inet.h>
 #include "demo.h"
 #include "diag.h"
 #include "controls/controls.h"
@@ -27,49 +31,101 @@
 
 enum { EXIT_OK = 0, EXIT_RUNTIME = 1, EXIT_USAGE = 2 };
 
-static const char usage[] =
-    "usage: hotloop COMMAND [options]\n"
-    "\n"
-    "commands:\n"
-    "  new DIR              starts a project in DIR (new or empty): a shader scene, a C scene, a song\n"
-    "  edit [DIR] [--size WxH] [--time T] [--loop A:B] [--paused] [--no-audio]\n"
-    "       [--midi-raw PATH] [--hid-raw PATH:SIZE] [--osc-port [ADDR:]N] [--no-osc] [--no-midi] [--no-hid]\n"
-    "                       the live editor window on the project in DIR (default: the bundled demo):\n"
-    "                       the picture is WxH (default 640x360, its aspect kept), playing from T\n"
-    "                       (or paused there), looping A..B seconds; needs a display (X11 or Wayland).\n"
-    "                       Knobs (docs/controllers.md): MIDI from the ALSA sequencer and raw bytes\n"
-    "                       from PATH (a FIFO or /dev/snd/midiC*D*), HID through hidapi and fixed-size\n"
-    "                       reports from PATH (a FIFO or /dev/hidraw*), OSC /param/NAME f on UDP\n"
-    "                       127.0.0.1:9000 (ADDR:N to change); --no-* leaves an input out\n"
-    "  render [--project DIR] --time T [--size WxH] [--samples N] --out FILE.png\n"
-    "  render [--project DIR] --from A --to B --fps N [--size WxH] [--samples N] --out DIR/\n"
-    "                       one frame, or a sequence DIR/frame_00000.png ... (progress on stderr)\n"
-    "  render [--project DIR] --wav FILE.wav [--from A --to B]\n"
-    "                       the soundtrack (or a range of it) as a 16-bit stereo WAV at 44.1 kHz\n"
-    "  render [--project DIR] --video FILE.mp4 [--from A --to B] [--fps N] [--size WxH] [--samples N]\n"
-    "                       frames piped to ffmpeg (H.264) with the soundtrack muxed in, default 60 fps\n"
-    "  info [--project DIR]  one line per scene: scene NAME START END, then length L\n"
-    "  sheet [--project DIR] [--every S] [--cols N] [--size WxH] --out FILE.png\n"
-    "                       a contact sheet: one frame every S seconds (default 8) in one PNG\n"
-    "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n"
-    "  export [DIR] [--out OUTDIR] [--budget BYTES] [--best]\n"
-    "                       freezes the project into OUTDIR/demo.exe (Win32, no C runtime, packed) and\n"
-    "                       OUTDIR/demo (Linux, for checks), default DIR/build/release; prints where\n"
-    "                       the bytes go; fails over the budget (default 128k; 64k, 4096, ...);\n"
-    "                       --best: packs tighter, searching the packer's contexts (minutes)\n"
-    "  import-midi FILE.mid [--out SONG.txt]\n"
-    "                       a Standard MIDI File as song text (docs/song.md), on stdout by default\n"
-    "  pack [--best] [--masks M0,...,M9] [--costs FILE] PLAYER.exe OUT.c\n"
-    "                       compresses a player linked at a fixed address into C source for the\n"
-    "                       unpacking stub (a step of export; docs/export.md); --best searches for\n"
-    "                       the file's own contexts first, --masks gives them (what --best found),\n"
-    "                       --costs writes each byte's cost in bits\n"
-    "\n"
-    "  --project defaults to the bundled demo. --size defaults to 640x360, --samples to 4.\n"
-    "  --help, --version\n"
-    "\n"
+/* Each command's part of the usage, as `hotloop --help` lists it: lines that start with
+ * "  NAME" are its forms, the indented ones below say what it does. `hotloop CMD --help`
+ * prints the one part (command_usage). */
+typedef struct command_help { const char *name, *text; } command_help;
+static const command_help commands[] = {
+    { "new", "  new DIR              starts a project in DIR (new or empty): project.ini, a shader scene\n"
+             "                       (plasma), a C scene (orbit), their parameters, a short song and a\n"
+             "                       .gitignore for build/ (docs/scenes.md)\n" },
+    { "edit", "  edit [DIR] [--size WxH] [--time T] [--loop A:B] [--paused] [--no-audio]\n"
+              "       [--midi-raw PATH] [--hid-raw PATH:SIZE] [--osc-port N|A.B.C.D:N] [--no-osc] [--no-midi] [--no-hid]\n"
+              "                       the live editor window on the project in DIR (default: the bundled demo):\n"
+              "                       the picture is WxH (default 640x360, 16..8192 a side, its aspect kept),\n"
+              "                       playing from T (0 <= T < the demo's length; or paused there), looping\n"
+              "                       A..B seconds; needs a display (X11 or Wayland).\n"
+              "                       Knobs (docs/controllers.md): MIDI from the ALSA sequencer and raw bytes\n"
+              "                       from PATH (a FIFO or /dev/snd/midiC*D*), HID through hidapi and fixed-size\n"
+              "                       reports from PATH (a FIFO or /dev/hidraw*), OSC /param/NAME f on UDP\n"
+              "                       127.0.0.1:9000 (A.B.C.D:N to change); --no-* leaves an input out\n" },
+    { "render", "  render [--project DIR] --time T [--size WxH] [--samples N] --out FILE.png\n"
+                "  render [--project DIR] --from A --to B --fps N [--size WxH] [--samples N] --out DIR/\n"
+                "                       one frame at T (0 <= T < the demo's length), or a sequence\n"
+                "                       DIR/frame_00000.png ... (progress on stderr)\n"
+                "  render [--project DIR] --wav FILE.wav [--from A --to B]\n"
+                "                       the soundtrack (or a range of it) as a 16-bit stereo WAV at 44.1 kHz\n"
+                "  render [--project DIR] --video FILE.mp4 [--from A --to B] [--fps N] [--size WxH] [--samples N]\n"
+                "                       frames piped to ffmpeg (H.264) with the soundtrack muxed in, default 60 fps\n" },
+    { "info", "  info [--project DIR]  one line per scene: scene NAME START END, then length L\n" },
+    { "sheet", "  sheet [--project DIR] [--every S] [--cols N] [--size WxH] --out FILE.png\n"
+               "                       a contact sheet: one frame every S seconds (default 8) in one PNG\n" },
+    { "expand", "  expand FILE          print FILE with its #includes expanded, as the GL compiler sees it\n" },
+    { "export", "  export [DIR] [--out OUTDIR] [--budget BYTES] [--best]\n"
+                "                       freezes the project into OUTDIR/demo.exe (Win32, no C runtime, packed) and\n"
+                "                       OUTDIR/demo (Linux, for checks), default DIR/build/release; prints where\n"
+                "                       the bytes go; fails over the budget (default 128k; 64k, 4096, ...);\n"
+                "                       --best: packs tighter, searching the packer's contexts (minutes)\n" },
+    { "import-midi", "  import-midi FILE.mid [--out SONG.txt]\n"
+                     "                       a Standard MIDI File as song text (docs/song.md), on stdout by default\n" },
+    { "pack", "  pack [--best] [--masks M0,...,M9] [--costs FILE] PLAYER.exe OUT.c\n"
+              "                       compresses a player linked at a fixed address into C source for the\n"
+              "                       unpacking stub (a step of export; docs/export.md); --best searches for\n"
+              "                       the file's own contexts first, --masks gives them (what --best found:\n"
+              "                       ten numbers 0..255), --costs writes each byte's cost in bits\n" },
+};
+enum { COMMAND_COUNT = sizeof commands / sizeof commands[0] };
+
+static const char usage_notes[] =
+    "  --project DIR (or DIR/project.ini) defaults to the bundled demo. --size defaults to 640x360\n"
+    "  (each side 1..8192), --samples to 4. Numbers are decimal: seconds as 12 or 1.5.\n";
+static const char usage_exit[] =
     "exit status: 0 success (edit: the window was closed), 1 an error in the project (named with\n"
-    "file and line) or no display / OpenGL 3.3 window for edit, 2 bad command line\n";
+    "file and line), in writing a file, or no display / OpenGL 3.3 window for edit, 2 bad command line\n";
+
+static void usage_all(FILE *f)
+{
+    fputs("usage: hotloop COMMAND [options]   (hotloop help COMMAND, or COMMAND --help: one command)\n"
+          "\ncommands:\n", f);
+    for (int i = 0; i < COMMAND_COUNT; i++)
+        fputs(commands[i].text, f);
+    fprintf(f, "\n%s  --help, --version\n\n%s", usage_notes, usage_exit);
+}
+
+static const command_help *find_command(const char *name)
+{
+    for (int i = 0; i < COMMAND_COUNT; i++)
+        if (!strcmp(commands[i].name, name))
+            return &commands[i];
+    return NULL;
+}
+
+/* one command's part, its forms as "usage: hotloop NAME ...", on stdout */
+static void command_usage(const command_help *c)
+{
+    size_t n = strlen(c->name);
+    int forms = 0;
+    for (const char *l = c->text; *l;) {
+        const char *e = strchr(l, '\n');
+        int len = (int)(e ? e - l : (long)strlen(l));
+        if (!strncmp(l + 2, c->name, n) && (l[2 + n] == ' ' || l[2 + n] == '\n')) {
+            /* a form with its meaning on the same line ("  info [--project DIR]  one line ..."):
+             * the meaning goes below it, where the other lines are */
+            const char *gap = strstr(l + 2, "  ");
+            int form = gap && gap < l + len ? (int)(gap - l) : len;
+            printf("%s%.*s\n", forms++ ? "       hotloop " : "usage: hotloop ", form - 2, l + 2);
+            if (form < len)
+                printf("%23s%.*s\n", "", len - form - (int)strspn(gap, " "), gap + strspn(gap, " "));
+        } else if (!strncmp(l, "       [", 8)) /* a form's second line, under the first one's options */
+            printf("%13s%.*s\n", "", len, l);
+        else
+            printf("%.*s\n", len, l);
+        l += len + (e != NULL);
+    }
+    if (strstr(c->text, "--project"))
+        printf("\n%s", usage_notes);
+    printf("\n%s", usage_exit);
+}
 
 typedef struct opts {
     const char *project, *out, *wav, *video;
@@ -78,23 +134,159 @@ typedef struct opts {
     int w, h, samples, cols;
 } opts;
 
-static int bad_usage(const char *fmt, const char *arg)
+static const char *g_command; /* the one being run, for the hint after a bad command line */
+
+static int bad_usage(const char *fmt, ...) HL_PRINTF(1, 2);
+static int bad_usage(const char *fmt, ...)
 {
-    diag_error(NULL, 0, fmt, arg);
-    diag_info("(try 'hotloop --help')");
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    diag_error(NULL, 0, "%s", msg);
+    if (g_command && find_command(g_command))
+        diag_info("(try 'hotloop %s --help')", g_command);
+    else
+        diag_info("(try 'hotloop --help')");
     return EXIT_USAGE;
 }
 
+/* a decimal number as the usage documents them: [-]D[.D] (no hex, exponent, inf or spaces) */
 static int parse_num(const char *s, double *out)
 {
-    char *end;
-    if (!s || !*s)
+    if (!s)
         return -1;
-    double v = strtod(s, &end);
-    if (*end || v != v || v > 1e7 || v < -1e7)
+    const char *c = s + (*s == '-' || *s == '+');
+    size_t whole = strspn(c, "0123456789"), frac = 0;
+    if (c[whole] == '.')
+        frac = strspn(c + whole + 1, "0123456789");
+    if (whole + frac == 0 || c[whole + (c[whole] == '.') + frac])
+        return -1;
+    double v = strtod(s, NULL);
+    if (v > 1e7 || v < -1e7)
         return -1;
     *out = v;
     return 0;
+}
+
+/* a whole decimal number in [lo, hi] from s up to end (NULL: its end); digits only */
+static int parse_int(const char *s, const char *end, long lo, long hi, long *out)
+{
+    if (!s)
+        return -1;
+    if (!end)
+        end = s + strlen(s);
+    long v = 0;
+    if (s == end)
+        return -1;
+    for (const char *c = s; c < end; c++) {
+        if (*c < '0' || *c > '9')
+            return -1;
+        v = v * 10 + (*c - '0');
+        if (v > hi)
+            return -1; /* also before it could wrap */
+    }
+    if (v < lo)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+#define SIZE_MAX_SIDE 8192 /* pixels a side, the limit the usage states */
+
+/* --size WxH, each side lo..SIZE_MAX_SIDE */
+static int parse_size(const char *v, int lo, int *w, int *h)
+{
+    const char *x = v ? strchr(v, 'x') : NULL;
+    long a, b;
+    if (!x || parse_int(v, x, lo, SIZE_MAX_SIDE, &a) || parse_int(x + 1, NULL, lo, SIZE_MAX_SIDE, &b))
+        return bad_usage("--size wants WxH, each %d..%d (e.g. 640x360), got '%s'", lo, SIZE_MAX_SIDE, v ? v : "");
+    *w = (int)a;
+    *h = (int)b;
+    return EXIT_OK;
+}
+
+/* --project DIR or DIR/project.ini, as the directory; a file of another name is refused */
+static int project_dir(const char *arg, const char **dir)
+{
+    static char buf[PATH_MAX];
+    struct stat st;
+    *dir = arg;
+    if (stat(arg, &st) || !S_ISREG(st.st_mode))
+        return EXIT_OK; /* a directory, or what cannot be read: named when project.ini is read */
+    const char *slash = strrchr(arg, '/'), *base = slash ? slash + 1 : arg;
+    if (strcmp(base, "project.ini"))
+        return bad_usage("'%s' is a file: a project is given as its directory or its project.ini", arg);
+    size_t n = slash ? (size_t)(slash - arg) : 0;
+    if (n >= sizeof buf)
+        return bad_usage("the path is too long: '%s'", arg);
+    if (!slash)
+        strcpy(buf, ".");
+    else if (n == 0)
+        strcpy(buf, "/");
+    else {
+        memcpy(buf, arg, n);
+        buf[n] = '\0';
+    }
+    *dir = buf;
+    return EXIT_OK;
+}
+
+static void quiet_sink(void *user, diag_level level, const char *line) { (void)user, (void)level, (void)line; }
+
+/* the project's length in seconds, or -1 when its project.ini does not parse: then the
+ * command's own opening names the problems, once */
+static double project_length(const char *dir)
+{
+    char path[PATH_MAX + 16];
+    snprintf(path, sizeof path, "%s/project.ini", dir);
+    size_t len;
+    char *text = fsio_read(NULL, path, &len);
+    if (!text)
+        return -1;
+    project p = { 0 };
+    diag_set_sink(quiet_sink, NULL);
+    int errors = project_parse(&p, path, text, len);
+    diag_set_sink(NULL, NULL);
+    double length = errors ? -1 : p.length;
+    project_free(&p);
+    free(text);
+    return length;
+}
+
+/* --time T within the demo: 0 <= T < its length (where its length is known) */
+static int check_time(double t, const char *dir)
+{
+    if (t < 0)
+        return bad_usage("--time %g is before the demo's start (0 s)", t);
+    double length = project_length(dir);
+    if (length >= 0 && t >= length)
+        return bad_usage("--time %g is past the demo's end (%g s)", t, length);
+    return EXIT_OK;
+}
+
+/* a frame or a sheet is a PNG: FILE.png (any case), or a device or FIFO that takes the bytes */
+static int check_png_name(const char *path)
+{
+    const char *slash = strrchr(path, '/'), *dot = strrchr(path, '.');
+    struct stat st;
+    if (dot && (!slash || dot > slash + 1) && !strcasecmp(dot, ".png"))
+        return EXIT_OK;
+    if (!stat(path, &st) && (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)))
+        return EXIT_OK;
+    return bad_usage("%s: the picture is written as PNG: --out wants FILE.png (.png in any case) or a device "
+                     "such as /dev/stdout", path);
+}
+
+/* writes a picture; on failure says why */
+static int write_png(const char *path, const uint8_t *rgba, int w, int h)
+{
+    if (image_save_png(path, rgba, w, h)) {
+        diag_error(NULL, 0, "cannot write %s: %s", path, strerror(errno));
+        return EXIT_RUNTIME;
+    }
+    return EXIT_OK;
 }
 
 static int parse_opts(int argc, char **argv, opts *o)
@@ -112,15 +304,17 @@ static int parse_opts(int argc, char **argv, opts *o)
             if (!v)
                 return bad_usage("%s needs a value", a);
             *(a[2] == 'p' ? &o->project : a[2] == 'o' ? &o->out : a[2] == 'w' ? &o->wav : &o->video) = v;
+            if (a[2] == 'p' && project_dir(v, &o->project))
+                return EXIT_USAGE;
             i++;
         } else if (!strcmp(a, "--size")) {
-            if (!v || sscanf(v, "%dx%d", &o->w, &o->h) != 2 || o->w < 1 || o->h < 1 || o->w > 8192 || o->h > 8192)
-                return bad_usage("--size wants WxH (e.g. 640x360), got '%s'", v ? v : "");
+            if (parse_size(v, 1, &o->w, &o->h))
+                return EXIT_USAGE;
             i++;
         } else if (!strcmp(a, "--time") || !strcmp(a, "--from") || !strcmp(a, "--to") || !strcmp(a, "--fps") ||
                    !strcmp(a, "--every") || !strcmp(a, "--samples") || !strcmp(a, "--cols")) {
             if (parse_num(v, &num))
-                return bad_usage("%s needs a number", a);
+                return bad_usage("%s needs a number (decimal: 12, 1.5), got '%s'", a, v ? v : "");
             i++;
             if (!strcmp(a, "--time")) {
                 o->time = num;
@@ -141,12 +335,12 @@ static int parse_opts(int argc, char **argv, opts *o)
                     return bad_usage("--every must be positive, got %s", v);
                 o->every = num;
             } else if (!strcmp(a, "--samples")) {
-                if (num < 0 || num > 16)
-                    return bad_usage("--samples must be 0..16, got %s", v);
+                if (num < 0 || num > 16 || num != (int)num)
+                    return bad_usage("--samples must be a whole number 0..16, got %s", v);
                 o->samples = (int)num;
             } else {
-                if (num < 1 || num > 64)
-                    return bad_usage("--cols must be 1..64, got %s", v);
+                if (num < 1 || num > 64 || num != (int)num)
+                    return bad_usage("--cols must be a whole number 1..64, got %s", v);
                 o->cols = (int)num;
             }
         } else {
@@ -345,12 +539,14 @@ static int cmd_render(opts *o)
         return bad_usage("a sequence needs all of --from, --to and --fps%s", "");
     if (o->has_range && o->to < o->from)
         return bad_usage("--to must not be before --from%s", "");
+    if (o->has_time && (check_png_name(o->out) || check_time(o->time, o->project)))
+        return EXIT_USAGE;
     session s;
     int rc = session_open(&s, o);
     if (rc)
         return rc;
     if (o->has_time) {
-        rc = image_write_png(o->out, session_frame(&s, o->time), s.w, s.h) ? EXIT_RUNTIME : EXIT_OK;
+        rc = write_png(o->out, session_frame(&s, o->time), s.w, s.h);
         if (!rc)
             diag_info("wrote %s (t = %.3f s, %dx%d)", o->out, o->time, s.w, s.h);
     } else {
@@ -363,7 +559,7 @@ static int cmd_render(opts *o)
         for (int i = 0; i < frames && !rc; i++) {
             char path[4096];
             snprintf(path, sizeof path, "%s/frame_%05d.png", o->out, i);
-            rc = image_write_png(path, session_frame(&s, o->from + i / o->fps), s.w, s.h) ? EXIT_RUNTIME : EXIT_OK;
+            rc = write_png(path, session_frame(&s, o->from + i / o->fps), s.w, s.h);
             progress(i + 1, frames);
         }
         if (!rc)
@@ -399,6 +595,8 @@ static int cmd_sheet(opts *o)
 {
     if (!o->out)
         return bad_usage("sheet needs --out FILE.png%s", "");
+    if (check_png_name(o->out))
+        return EXIT_USAGE;
     if (o->w == 640 && o->h == 360) { /* thumbnails by default */
         o->w = 320;
         o->h = 180;
@@ -426,7 +624,7 @@ static int cmd_sheet(opts *o)
                    gap + (i / cols) * (s.h + gap));
         progress(i + 1, n);
     }
-    rc = image_write_png(o->out, sheet, sw, sh) ? EXIT_RUNTIME : EXIT_OK;
+    rc = write_png(o->out, sheet, sw, sh);
     if (!rc)
         printf("contact sheet of %s (%d frames, one every %g s): %s\n", o->project, n, o->every, o->out);
     free(sheet);
@@ -457,17 +655,22 @@ static int cmd_edit(int argc, char **argv)
             }
             i++;
         } else if (!strcmp(a, "--osc-port")) {
+            /* an address as four numbers: a host name is not looked up (OSC would start off) */
             const char *colon = v ? strrchr(v, ':') : NULL, *port = colon ? colon + 1 : v;
-            double n;
-            if (!v || parse_num(port, &n) || n < 1 || n > 65535 || n != (int)n ||
-                (colon && (size_t)(colon - v) >= sizeof osc_addr))
-                return bad_usage("--osc-port wants a UDP port 1..65535, or ADDR:PORT, got '%s'", v ? v : "");
-            co.osc_port = (int)n;
-            if (colon) {
-                memcpy(osc_addr, v, (size_t)(colon - v));
-                osc_addr[colon - v] = '\0';
-                co.osc_addr = osc_addr;
+            size_t alen = colon ? (size_t)(colon - v) : 0;
+            struct in_addr ip;
+            long n;
+            if (colon && alen < sizeof osc_addr) {
+                memcpy(osc_addr, v, alen);
+                osc_addr[alen] = '\0';
             }
+            if (!v || (colon && (alen >= sizeof osc_addr || inet_pton(AF_INET, osc_addr, &ip) != 1)) ||
+                parse_int(port, NULL, 1, 65535, &n))
+                return bad_usage("--osc-port wants N or A.B.C.D:N with 1 <= N <= 65535 (host names are not looked "
+                                 "up), got '%s'", v ? v : "");
+            co.osc_port = (int)n;
+            if (colon)
+                co.osc_addr = osc_addr;
             i++;
         } else if (!strcmp(a, "--no-osc")) {
             co.osc_port = -1;
@@ -476,13 +679,12 @@ static int cmd_edit(int argc, char **argv)
         } else if (!strcmp(a, "--no-hid")) {
             co.no_hid = 1;
         } else if (!strcmp(a, "--size")) {
-            if (!v || sscanf(v, "%dx%d", &e.width, &e.height) != 2 || e.width < 16 || e.height < 16 ||
-                e.width > 8192 || e.height > 8192)
-                return bad_usage("--size wants WxH (e.g. 640x360), got '%s'", v ? v : "");
+            if (parse_size(v, 16, &e.width, &e.height))
+                return EXIT_USAGE;
             i++;
         } else if (!strcmp(a, "--time")) {
-            if (parse_num(v, &e.time) || e.time < 0)
-                return bad_usage("--time needs a number of seconds, got '%s'", v ? v : "");
+            if (parse_num(v, &e.time))
+                return bad_usage("--time needs a number of seconds (decimal: 12, 1.5), got '%s'", v ? v : "");
             e.has_time = 1;
             i++;
         } else if (!strcmp(a, "--loop")) {
@@ -502,18 +704,21 @@ static int cmd_edit(int argc, char **argv)
         } else if (!strcmp(a, "--no-audio")) {
             e.no_audio = 1;
         } else if (!strcmp(a, "--project") && v) {
-            e.project = v;
+            if (project_dir(v, &e.project))
+                return EXIT_USAGE;
             i++;
         } else if (a[0] == '-' && a[1]) {
             return bad_usage("unknown option '%s'", a);
         } else if (e.project) {
             return bad_usage("edit takes one project directory, got a second: '%s'", a);
-        } else {
-            e.project = a;
+        } else if (project_dir(a, &e.project)) {
+            return EXIT_USAGE;
         }
     }
     if (!e.project)
         e.project = fsio_default_project();
+    if (e.has_time && check_time(e.time, e.project))
+        return EXIT_USAGE;
     return edit_run(&e);
 }
 
@@ -562,22 +767,22 @@ static int cmd_export(int argc, char **argv)
             e.out = argv[++i];
         else if (!strcmp(argv[i], "--budget") && i + 1 < argc) {
             /* bytes, or KiB with a k: 65536, 64k */
-            char *end;
-            double v = strtod(argv[++i], &end);
-            if (*end == 'k' || *end == 'K')
-                v *= 1024, end++;
-            if (*end || !(v >= 1024 && v <= 1 << 30))
-                return bad_usage("--budget wants bytes or KiB (65536, 64k; at least 1k), got '%s'", argv[i]);
-            e.budget = (long)v;
+            const char *b = argv[++i];
+            size_t n = strlen(b);
+            int kib = n && (b[n - 1] == 'k' || b[n - 1] == 'K');
+            long v;
+            if (parse_int(b, b + n - kib, kib ? 1 : 1024, kib ? 1L << 20 : 1L << 30, &v))
+                return bad_usage("--budget wants bytes or KiB (65536, 64k; 1k..1G), got '%s'", b);
+            e.budget = kib ? v * 1024 : v;
         }
         else if (!strcmp(argv[i], "--best"))
             e.best = 1;
         else if (argv[i][0] == '-')
             return bad_usage("unknown option '%s'", argv[i]);
-        else if (!e.project)
-            e.project = argv[i];
-        else
+        else if (e.project)
             return bad_usage("export takes one project directory, got a second: '%s'", argv[i]);
+        else if (project_dir(argv[i], &e.project))
+            return EXIT_USAGE;
     }
     /* the players are built from hotloop's own sources, where the bundled demo lives */
     e.src_root = fsio_hotloop_dir();
@@ -609,12 +814,6 @@ static int cmd_expand(int argc, char **argv)
 /* hotloop new DIR: a project that works at once, from hotloop's template */
 static int cmd_new(int argc, char **argv)
 {
-    if (argc == 3 && (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h"))) {
-        fputs("usage: hotloop new DIR\n"
-              "  starts a project in DIR (new or empty): project.ini, a shader scene (plasma), a C scene\n"
-              "  (orbit), their parameters, a short song and a .gitignore for build/ (docs/scenes.md)\n", stdout);
-        return EXIT_OK;
-    }
     if (argc != 3 || argv[2][0] == '-')
         return bad_usage("new takes one directory: hotloop new DIR%s", "");
     const char *dir = argv[2];
@@ -668,14 +867,29 @@ static int cmd_new(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-        fputs(usage, argc < 2 ? stderr : stdout);
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || (!strcmp(argv[1], "help") && argc == 2)) {
+        usage_all(argc < 2 ? stderr : stdout);
         return argc < 2 ? EXIT_USAGE : EXIT_OK;
     }
     if (!strcmp(argv[1], "--version")) {
         printf("hotloop %s\n", HL_VERSION);
         return EXIT_OK;
     }
+    if (!strcmp(argv[1], "help")) {
+        if (argc > 3)
+            return bad_usage("help takes one command, got '%s' too", argv[3]);
+        if (!find_command(argv[2]))
+            return bad_usage("unknown command '%s'", argv[2]);
+        command_usage(find_command(argv[2]));
+        return EXIT_OK;
+    }
+    g_command = argv[1];
+    /* --help anywhere after a command is its usage, whatever else is there */
+    for (int i = 2; i < argc && find_command(argv[1]); i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            command_usage(find_command(argv[1]));
+            return EXIT_OK;
+        }
     if (!strcmp(argv[1], "expand"))
         return cmd_expand(argc, argv);
     if (!strcmp(argv[1], "new"))

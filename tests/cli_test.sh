@@ -97,6 +97,67 @@ mkdir -p "$tmp/broken" && printf '[project]\ngarbage line\n' >"$tmp/broken/proje
 expect "render --wav: a broken project is named" 1 'project.ini:2: error' "$hl" render --project "$tmp/broken" --wav "$tmp/x.wav"
 expect "render --video: a broken project is named" 1 'project.ini:2: error' "$hl" render --project "$tmp/broken" --video "$tmp/x.mp4"
 
+# --- each command's own usage, by --help or hotloop help CMD (stdout, exit 0)
+for c in edit render info sheet expand export import-midi pack new; do
+    expect "$c --help" 0 "^usage: hotloop $c" "$hl" "$c" --help
+    expect "help $c" 0 "^usage: hotloop $c" "$hl" help "$c"
+done
+expect "render --help on stdout" 0 'hotloop render \[--project DIR\] --time T' sh -c '"$0" render --help 2>/dev/null' "$hl"
+expect "help of an unknown command" 2 "unknown command 'frobnicate'" "$hl" help frobnicate
+
+# --- a frame is a PNG: another extension is refused before anything is drawn
+expect "render --out a.jpg" 2 "a.jpg: .*\.png" "$hl" render --time 1 --size 32x18 --samples 0 --out "$tmp/a.jpg"
+[ ! -e "$tmp/a.jpg" ] && ok "nothing written as a.jpg" || bad "nothing written as a.jpg"
+expect "render --out A.PNG" 0 'wrote' "$hl" render --time 1 --size 32x18 --samples 0 --out "$tmp/A.PNG"
+expect "sheet --out a.jpg" 2 "a.jpg: .*\.png" "$hl" sheet --size 32x18 --out "$tmp/a.jpg"
+
+# --- --time within the demo
+expect "--time past the end" 2 "--time 500 is past the demo's end \([0-9.]+ s\)" "$hl" render --time 500 --size 32x18 --samples 0 --out "$tmp/x.png"
+expect "--time negative" 2 "--time -1 is before the demo's start" "$hl" render --time -1 --size 32x18 --samples 0 --out "$tmp/x.png"
+expect "edit --time past the end" 2 "--time 500 is past the demo's end" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --time 500
+expect "edit --time negative" 2 "--time -1 is before the demo's start" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --time -1
+
+# --- numbers read strictly
+expect "--size with trailing text" 2 "--size .*8192.*'640x360x2'" "$hl" render --time 1 --size 640x360x2 --out "$tmp/x.png"
+expect "--size wrapping at 32 bits (W)" 2 "--size .*8192" "$hl" render --time 1 --size 4294967297x1 --out "$tmp/x.png"
+expect "--size wrapping at 32 bits (W, 640)" 2 "--size .*8192" "$hl" render --time 1 --size 4294967936x360 --out "$tmp/x.png"
+expect "--size over the limit" 2 "--size .*8192" "$hl" render --time 1 --size 8193x360 --out "$tmp/x.png"
+expect "edit --size with trailing text" 2 "--size .*8192" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --size 640x360x2
+expect "edit --size wrapping" 2 "--size .*8192" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --size 4294967936x360
+expect "--time in hex" 2 "--time needs a (decimal )?number" "$hl" render --time 0x10 --size 32x18 --out "$tmp/x.png"
+expect "--time inf" 2 "--time needs a (decimal )?number" "$hl" render --time inf --size 32x18 --out "$tmp/x.png"
+expect "--samples not whole" 2 "--samples" "$hl" render --time 1 --samples 2.5 --size 32x18 --out "$tmp/x.png"
+expect "edit --time in hex" 2 "--time needs a (decimal )?number" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --time 0x10
+expect "--osc-port 1.5:9" 2 "--osc-port .*A\.B\.C\.D:N.*'1\.5:9'" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --osc-port 1.5:9
+expect "--osc-port localhost:9201" 2 "--osc-port .*A\.B\.C\.D:N.*'localhost:9201'" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --osc-port localhost:9201
+expect "--osc-port 0" 2 "--osc-port" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --osc-port 0
+expect "--osc-port 65536" 2 "--osc-port" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --osc-port 65536
+expect "--osc-port 9.0" 2 "--osc-port" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --osc-port 9.0
+expect "export --budget in hex" 2 'budget wants bytes or KiB' "$hl" export --budget 0x10000
+
+# --- --project names the directory or its project.ini
+expect "info --project DIR/project.ini" 0 '^length' "$hl" info --project "$PWD/project.ini"
+expect "render --project DIR/project.ini" 0 'wrote' "$hl" render --project "$PWD/project.ini" --time 1 --size 32x18 --samples 0 --out "$tmp/pi.png"
+expect "sheet --project DIR/project.ini" 0 'contact sheet' "$hl" sheet --project "$PWD/project.ini" --size 32x18 --every 60 --out "$tmp/sheet.png"
+expect "edit DIR/project.ini reads that project" 2 "past the demo's end" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit "$PWD/project.ini" --time 500
+expect "export: a file that is no project.ini" 2 "README.md.* is a file" "$hl" export "$PWD/README.md"
+expect "edit a file that is no project.ini" 2 "README.md" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit "$PWD/README.md"
+
+# --- pictures are written whole or not at all
+expect "render --out /dev/full" 1 "cannot write /dev/full: No space left on device" "$hl" render --time 1 --size 32x18 --samples 0 --out /dev/full
+expect "render into a missing directory" 1 "cannot write $tmp/nowhere/x.png: No such file or directory" "$hl" render --time 1 --size 32x18 --samples 0 --out "$tmp/nowhere/x.png"
+mkdir -p "$tmp/dir.png"
+expect "render over a directory" 1 "cannot write $tmp/dir.png: Is a directory" "$hl" render --time 1 --size 32x18 --samples 0 --out "$tmp/dir.png"
+mkdir -p "$tmp/seq2/frame_00001.png"
+expect "a sequence frame that cannot be written" 1 "cannot write $tmp/seq2/frame_00001.png: Is a directory" "$hl" render --from 60 --to 60.4 --fps 10 --size 32x18 --samples 0 --out "$tmp/seq2"
+printf 'old' >"$tmp/keep.png"
+mkdir -p "$tmp/keepdir" && ln -sf "$tmp/keepdir" "$tmp/link.png"
+expect "render into a directory named .png" 1 "cannot write $tmp/link.png" "$hl" render --time 1 --size 32x18 --samples 0 --out "$tmp/link.png"
+[ -z "$(ls -A "$tmp/keepdir")" ] && ! ls "$tmp" | grep -q 'tmp\.' && ok "no temp files left behind" || bad "no temp files left behind" "$(ls -A "$tmp" "$tmp/keepdir")"
+expect "render over an existing PNG" 0 'wrote' "$hl" render --time 1 --size 32x18 --samples 0 --out "$tmp/keep.png"
+[ "$(head -c 4 "$tmp/keep.png" | tail -c 3)" = PNG ] && ok "the old file replaced whole" || bad "the old file replaced whole"
+expect "sheet --out /dev/full" 1 "cannot write /dev/full: No space left on device" "$hl" sheet --size 32x18 --every 60 --out /dev/full
+
 expect "export: a bad --budget" 2 'budget wants bytes or KiB' "$hl" export --budget 12x
 
 # --- the packer on its own: bad input is named, never a crash
