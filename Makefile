@@ -2,6 +2,10 @@
 # Both install what they need first (scripts/deps.sh, a no-op once done).
 
 BUILD   ?= build
+# both cores of the machine for the build (a -jN on the command line says otherwise)
+ifeq ($(filter -j%,$(MAKEFLAGS)),)
+MAKEFLAGS += -j2
+endif
 CC      ?= cc
 OPT     ?= -O2
 WERROR  ?= $(if $(CI),-Werror,)

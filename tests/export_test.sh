@@ -145,13 +145,14 @@ check_player() {
         fi
         # the waits below bound the run; the timeout only ends a player that hangs (long: a
         # loaded machine makes an emulated start slower still)
-        timeout $((180 * p)) "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
+        timeout $((300 * p)) "$wine" "$exe" -w 640x360 --time "$t" --frames 100000 >"$tmp/wine.log" 2>&1 &
         pid=$! started=$SECONDS
         ed_pid=$pid # stopped at exit if the test ends early
         best=""
-        # up to 50 s for the first frame (times PATIENCE: an emulated start renders the song for
-        # about 8 minutes), a screenshot each half second
-        while [ $((SECONDS - started)) -lt $((50 * p)) ]; do
+        # up to 150 s for the first frame (times PATIENCE: an emulated start renders the song for
+        # about 8 minutes; and the other tests run beside this one, tests/run.sh), a screenshot
+        # each half second: a match ends the wait at once
+        while [ $((SECONDS - started)) -lt $((150 * p)) ]; do
             sleep 0.5
             kill -0 "$pid" 2>/dev/null || break
             xwd -root -silent 2>/dev/null | convert xwd:- -crop 640x360+0+0 +repage "$tmp/shot.png" 2>/dev/null || continue
@@ -169,13 +170,13 @@ check_player() {
                 sleep 0.5
             done
         fi
-        kill -0 "$pid" 2>/dev/null && state="running after $((SECONDS - started)) s" ||
+        kill -0 "$pid" 2>/dev/null && state="was running after $((SECONDS - started)) s" ||
             state="ended after $((SECONDS - started)) s"
         kill "$pid" 2>/dev/null
         wait "$pid" 2>/dev/null
         ed_pid=""
         [ -n "$best" ] && [ "$best" -le 230 ] && ok "$name: the window at t=$t is the Linux player's frame ($best px differ)" ||
-            bad "$name: the window at t=$t is the Linux player's frame (${best:-no screenshot} px differ)" \
+            bad "$name: the window at t=$t is the Linux player's frame (${best:-no screenshot} px differ; the player $state)" \
                 "$(cat "$tmp/wine.log")"
         if [ "$first" = 1 ]; then
             first=0
@@ -198,7 +199,7 @@ print('%.1f s captured, %s' % (n / 4 / 44100, 'identical' if same else 'differen
 sys.exit(0 if same else 1)
 PY
             ) && ok "$name: the captured audio is the song from t=$t ($res)" ||
-                bad "$name: the captured audio is the song from t=$t" "$res (the player was $state)
+                bad "$name: the captured audio is the song from t=$t" "$res (the player $state)
 $(cat "$tmp/wine.log")"
         fi
     done

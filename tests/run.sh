@@ -2,10 +2,13 @@
 # Runs every test binary in BUILD/tests and every tests/*_test.sh for each build
 # directory given (default: build), then the fuzzers for $FUZZ_SECONDS seconds each
 # if set, and prints one summary line "N passed, N failed" over all of them.
-# Two lanes share the machine's two cores: the long export test (wine) and the fuzzers
-# run beside everything else. The main lane's reports are printed as each test ends; the
-# other lane's after it, so the output reads the same whatever finished first.
+# Two lanes share the machine's two cores: the long export test (wine), the fuzzers and
+# the sanitized builds' shell tests run beside everything else. The main lane's reports
+# are printed as each test ends, the other lane's after it, so the output reads the same
+# whatever finished first.
 set -u
+# the tests run as from a user's shell: not inside the make that started them
+unset MAKEFLAGS MFLAGS MAKELEVEL
 [ $# -gt 0 ] || set -- build
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
@@ -40,8 +43,9 @@ run_one() {
     echo "$p $f $name" >>"$work/$lane.tally"
 }
 
-# lane 1: the export test of the plain build (its wine checks are most of the time), then
-# the fuzzers; its window test uses displays from :190 on, lane 0's from :90
+# lane 1: the export test of the plain build (its wine checks are most of the time), the
+# fuzzers, then the sanitized builds' shell tests; its window tests use displays from :190
+# on, lane 0's from :90
 lane1() {
     export XVFB_FIRST=190
     for build in "$@"; do
@@ -51,8 +55,15 @@ lane1() {
     if [ -n "${FUZZ_SECONDS:-}" ]; then
         run_one lane1 "fuzzers, ${FUZZ_SECONDS} s each" scripts/fuzz.sh "$FUZZ_SECONDS"
     fi
+    for build in "$@"; do
+        case $build in *san*) ;; *) continue ;; esac
+        for s in tests/*_test.sh; do
+            [ -f "$s" ] && run_one lane1 "$s ($build)" bash "$s" "$build"
+        done
+    done
 }
 
+# lane 0: every build's test programs, and the plain build's shell tests but the export's
 lane0() {
     export XVFB_FIRST=90
     for build in "$@"; do
@@ -62,10 +73,10 @@ lane0() {
             case $t in *.o|*.d) continue ;; esac
             run_one lane0 "$t" "$t"
         done
+        case $build in *san*) continue ;; esac # lane 1 runs the sanitized builds' shell tests
         for s in tests/*_test.sh; do
             [ -f "$s" ] || continue
-            # the export test runs in lane 1 (its sanitized build checks nothing more: it says so)
-            case $s in tests/export_test.sh) case $build in *san*) ;; *) continue ;; esac ;; esac
+            [ "$s" = tests/export_test.sh ] && continue # lane 1
             run_one lane0 "$s ($build)" bash "$s" "$build"
         done
     done
@@ -76,7 +87,7 @@ lane1 "$@" &
 lane1_pid=$!
 lane0 "$@"
 wait "$lane1_pid"
-echo "export and fuzzers:"
+echo "export, fuzzers and the sanitized builds' shell tests:"
 cat "$work/lane1.report"
 
 passed=0 failed=0 broken=()

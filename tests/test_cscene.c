@@ -249,7 +249,11 @@ static void test_reloads_stay_flat(void **state)
     GLuint name1 = next_buffer();
     int live = alive(name0, name1);
     print_message("  10,000 swaps: RSS %+ld kB, %u GL names handed out, %d of them alive\n", grew, name1 - name0, live);
+#ifdef __SANITIZE_ADDRESS__
+    print_message("  (memory not checked here: ASan's quarantine keeps what is freed; the plain build checks it)\n");
+#else
     assert_true(grew < 2048);
+#endif
     assert_true(name1 > name0 + 10000); /* each swap made its mesh */
     assert_true(live <= 3);             /* and only the last one's lives */
     assert_int_equal(grey(dm), 64);     /* 128 * HELPER (0.5 since the test before) */
@@ -273,7 +277,9 @@ static void test_reloads_stay_flat(void **state)
     name1 = next_buffer();
     live = alive(name0, name1);
     print_message("  100 loads: RSS %+ld kB, %u GL names handed out, %d of them alive\n", grew, name1 - name0, live);
+#ifndef __SANITIZE_ADDRESS__
     assert_true(grew < 4096);
+#endif
     assert_true(live <= 3);
     assert_int_equal(grey(dm), 32);
     demo_close(dm);

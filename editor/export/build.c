@@ -56,7 +56,8 @@ int ex_build_players(exporter *x)
         diag_error(proj, 0, "the export needs a project path without quotes or blanks");
         return -1;
     }
-    snprintf(cmd, sizeof cmd, "make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' PACKFLAGS='%s' "
+    /* a make of its own: not one that hotloop's caller was running (MAKEFLAGS) */
+    snprintf(cmd, sizeof cmd, "MAKEFLAGS= make -C '%s' --no-print-directory -s players RELEASE='%s' PACKER='%s' PACKFLAGS='%s' "
              "SCENES_SRC='%s' >&2", x->o->src_root, x->out, self, x->o->best ? "--best" : "", scenes);
     if (system(cmd) != 0) {
         diag_error(NULL, 0, "building the players failed (above)");

@@ -2,7 +2,7 @@
 # first free display from :FIRST (default 90), exports DISPLAY and sets xvfb_pid; it
 # returns 1 (after saying why) if it cannot.
 start_xvfb() {
-    local n=${2:-${XVFB_FIRST:-90}}
+    local n=${XVFB_FIRST:-${2:-90}} # the runner's lane decides where a test's displays start
     while [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ]; do n=$((n + 1)); done
     export DISPLAY=":$n"
     unset WAYLAND_DISPLAY
