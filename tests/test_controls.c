@@ -85,11 +85,12 @@ static void put(int s, const char *name, float x)
 
 /* ---- diag messages ---- */
 static char msgs[64][512];
-static int nmsg;
+static int nmsg, nall; /* kept, and said in all */
 static void sink(void *user, diag_level level, const char *line)
 {
     (void)user;
     (void)level;
+    nall++;
     if (nmsg < 64)
         snprintf(msgs[nmsg++], sizeof msgs[0], "%s", line);
 }
@@ -300,9 +301,26 @@ static void notes_bend_osc(void **state)
     assert_float_equal(t->value[0], 1.0f, 1e-6f);
     assert_float_equal(t->value[2], 0.5f, 1e-6f);
     int before = sets;
+    nmsg = 0;
     controls_osc(c, "/param/nothing", &v, 1, 0);
     controls_osc(c, "/param/nope/amount", &v, 1, 0);
     assert_int_equal(sets, before);
+    /* said once per address, naming it */
+    assert_true(has_msg("OSC /param/nothing: no scene has a parameter nothing"));
+    assert_true(has_msg("OSC /param/nope/amount: no parameter amount in a scene of that name"));
+    controls_osc(c, "/param/nothing", &v, 1, 0);
+    assert_int_equal(nmsg, 2);
+    controls_osc(c, "/param/speed", NULL, 0, 0); /* arguments that are not numbers */
+    assert_true(has_msg("OSC /param/speed: its arguments are not 1 to 3 numbers"));
+    /* a flood of new addresses: a line each up to 64 addresses, then one that says the rest go unsaid */
+    nall = 0;
+    for (int i = 0; i < 200; i++) {
+        char a[32];
+        snprintf(a, sizeof a, "/param/x%d", i);
+        controls_osc(c, a, &v, 1, 0);
+    }
+    assert_int_equal(nall, 64 - 3 + 1); /* three addresses were said before */
+    assert_true(sets == before);
     controls_free(c);
 }
 

@@ -37,8 +37,12 @@ typedef struct learn_state {
     int learned, learned_index;
 } learn_state;
 
+enum { CONTROLS_OSC_SAID = 64 };
+
 struct controls {
     controls_host host;
+    uint32_t osc_said[CONTROLS_OSC_SAID]; /* hashes of the OSC addresses a warning named: each once */
+    int nosc_said;
     controls_map maps[CONTROLS_MAX];
     int count;
     char want[8][HID_NAME_MAX];   /* [devices] hid = NAME */

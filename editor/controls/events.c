@@ -1,6 +1,7 @@
 /* events: a MIDI, HID or OSC event finds the mappings of its control and moves their
  * parameters (while learning, learn sees it first). The backends call these through
  * inputs.c; the tests call them directly. */
+#include <stdio.h>
 #include <string.h>
 #include "controls_internal.h"
 
@@ -87,11 +88,41 @@ void controls_hid(controls *c, const char *device, const uint8_t *report, int si
     }
 }
 
+/* An OSC message that changes nothing is said once per address, in Messages and on stderr; past
+ * CONTROLS_OSC_SAID addresses, one last line says that the rest are dropped without a word. */
+static void osc_drop(controls *c, const char *path, const char *fmt, const char *what)
+{
+    uint32_t h = 2166136261u;
+    for (const char *p = path; *p; p++)
+        h = (h ^ (unsigned char)*p) * 16777619u;
+    for (int i = 0; i < c->nosc_said && i < CONTROLS_OSC_SAID; i++)
+        if (c->osc_said[i] == h)
+            return;
+    if (c->nosc_said < CONTROLS_OSC_SAID) {
+        c->osc_said[c->nosc_said++] = h;
+        char shown[96];
+        snprintf(shown, sizeof shown, "%s", path);
+        for (char *s = shown; *s; s++)
+            if ((unsigned char)*s < 32 || (unsigned char)*s > 126)
+                *s = '?'; /* a sender's bytes, printable */
+        char line[256];
+        snprintf(line, sizeof line, fmt, what);
+        diag_report(DIAG_WARNING, NULL, 0, 0, "OSC %s: %s (dropped; said once for this address)", shown, line);
+    } else if (c->nosc_said++ == CONTROLS_OSC_SAID) {
+        diag_report(DIAG_WARNING, NULL, 0, 0, "OSC: more addresses that change nothing; the rest are dropped without a word");
+    }
+}
+
 void controls_osc(controls *c, const char *path, const float *v, int n, double now_ms)
 {
     c->now_ms = now_ms;
-    if (!path || n < 1)
+    if (!path)
         return;
+    if (n < 1) {
+        if (!strncmp(path, "/param/", 7))
+            osc_drop(c, path, "%s", "its arguments are not 1 to 3 numbers (f, d, i, h, T or F)");
+        return;
+    }
     if (!strncmp(path, "/param/", 7)) {
         char scene[PARAM_NAME_MAX] = "", name[PARAM_NAME_MAX];
         const char *rest = path + 7, *slash = strchr(rest, '/');
@@ -108,7 +139,11 @@ void controls_osc(controls *c, const char *path, const float *v, int n, double n
         }
         int si = -1, pi = -1;
         const param *p = c->host.lookup ? c->host.lookup(c->host.user, slash ? scene : NULL, name, &si, &pi) : NULL;
-        if (!p || !c->host.value || !c->host.set)
+        if (!p) {
+            osc_drop(c, path, slash ? "no parameter %s in a scene of that name" : "no scene has a parameter %s", name);
+            return;
+        }
+        if (!c->host.value || !c->host.set)
             return;
         float cur[3];
         c->host.value(c->host.user, si, pi, cur);

@@ -6,7 +6,8 @@
 
 #include <stddef.h>
 
-/* path: the message's address ("/param/speed", "/1/fader1"); v: its n numbers (1..3) */
+/* path: the message's address ("/param/speed", "/1/fader1"); v: its n numbers (1..3), or n 0
+ * for a message whose arguments are not 1 to 3 finite numbers (said by the consumer) */
 typedef void (*osc_param_fn)(void *user, const char *path, const float *v, int n);
 
 typedef struct osc_server osc_server;

@@ -85,8 +85,11 @@ static int message(const char *data, size_t size, osc_param_fn fn, void *user)
     lo_message_free(m);
     for (int i = 0; ok && i < n; i++)
         ok = v[i] == v[i] && v[i] > -3.4e38f && v[i] < 3.4e38f; /* no NaN or infinity */
-    if (!ok)
+    if (!ok) {
+        if (fn)
+            fn(user, name, v, 0); /* a message, but not one of numbers: the consumer says so */
         return 0;
+    }
     if (fn)
         fn(user, name, v, n);
     return 1;
