@@ -717,6 +717,19 @@ static int cmd_edit(int argc, char **argv)
     }
     if (!e.project)
         e.project = fsio_default_project();
+    /* a directory that is no project cannot become one by a save: said now, not waited for */
+    char ini[PATH_MAX + 16];
+    struct stat st;
+    snprintf(ini, sizeof ini, "%s/project.ini", e.project);
+    if (stat(e.project, &st) || !S_ISDIR(st.st_mode)) {
+        diag_error(e.project, 0, "no such directory (hotloop new %s starts a project there)", e.project);
+        return EXIT_RUNTIME;
+    }
+    if (access(ini, F_OK)) {
+        diag_error(e.project, 0, "no project.ini here: not a hotloop project (hotloop new DIR starts one in a new "
+                   "or empty directory)");
+        return EXIT_RUNTIME;
+    }
     if (e.has_time && check_time(e.time, e.project))
         return EXIT_USAGE;
     return edit_run(&e);

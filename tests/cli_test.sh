@@ -114,6 +114,11 @@ expect "sheet --out a.jpg" 2 "a.jpg: .*\.png" "$hl" sheet --size 32x18 --out "$t
 # --- --time within the demo
 expect "--time past the end" 2 "--time 500 is past the demo's end \([0-9.]+ s\)" "$hl" render --time 500 --size 32x18 --samples 0 --out "$tmp/x.png"
 expect "--time negative" 2 "--time -1 is before the demo's start" "$hl" render --time -1 --size 32x18 --samples 0 --out "$tmp/x.png"
+mkdir -p "$tmp/noproject"
+expect "edit: a directory that does not exist, refused at once" 1 "nope: error: no such directory \(hotloop new" \
+    env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit "$tmp/nope"
+expect "edit: a directory without project.ini, refused at once" 1 "noproject: error: no project.ini here" \
+    env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit "$tmp/noproject"
 expect "edit --time past the end" 2 "--time 500 is past the demo's end" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --time 500
 expect "edit --time negative" 2 "--time -1 is before the demo's start" env -u DISPLAY -u WAYLAND_DISPLAY "$hl" edit --time -1
 
