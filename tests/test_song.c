@@ -229,6 +229,14 @@ static void test_bad_files(void **state)
     assert_true(has_msg("bin.song:4: note:", "skipping"));
     assert_false(has_msg("bin.song:5:", NULL));
 
+    /* the user's bytes quoted in a message are escaped, not echoed raw */
+    nmsgs = 0;
+    assert_true(parse("instrument a\n  osc w\xc3\xa9ird\xff\npattern p\n  C4\narrange\n  0 a p\n") >= 1);
+    assert_true(has_msg("t.song:2: error:", "'w\\xc3\\xa9ird\\xff' is not a wave"));
+    for (int i = 0; i < nmsgs && i < MAX_MSGS; i++)
+        for (const unsigned char *c = (const unsigned char *)msgs[i]; *c; c++)
+            assert_true(*c >= 32 && *c < 127);
+
     /* a flood of errors stops at 50 messages */
     char *flood = malloc(100 * 16);
     flood[0] = 0;

@@ -91,6 +91,21 @@ typedef struct parser {
     pending pend[SONG_MAX_PLACES + SONG_MAX_AUTO];
 } parser;
 
+/* a message's bytes that are not printable ASCII (the user's text quoted in it) as \xNN */
+static void printable(char *msg, size_t size)
+{
+    char out[512];
+    size_t k = 0;
+    for (const unsigned char *p = (const unsigned char *)msg; *p && k + 5 < sizeof out; p++) {
+        if (*p >= 32 && *p < 127)
+            out[k++] = (char)*p;
+        else
+            k += (size_t)snprintf(out + k, sizeof out - k, "\\x%02x", *p);
+    }
+    out[k] = 0;
+    snprintf(msg, size, "%s", out);
+}
+
 static void err(parser *ps, const char *fmt, ...) HL_PRINTF(2, 3);
 static void err(parser *ps, const char *fmt, ...)
 {
@@ -104,6 +119,7 @@ static void err(parser *ps, const char *fmt, ...)
         va_start(ap, fmt);
         vsnprintf(msg, sizeof msg, fmt, ap);
         va_end(ap);
+        printable(msg, sizeof msg);
         diag_error(ps->path, ps->line, "%s", msg);
     }
 }
@@ -116,6 +132,7 @@ static void warn(parser *ps, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    printable(msg, sizeof msg);
     diag_report(DIAG_WARNING, ps->path, ps->line, 0, "%s", msg);
 }
 
