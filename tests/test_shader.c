@@ -449,6 +449,76 @@ static void test_include_cycle(void **state)
     assert_non_null(strstr(g_cap.line[0], "s/self.glsl -> s/self.glsl"));
 }
 
+/* what a failed expansion looked for or read: a reload retries it when one of them changes */
+static void test_looked_for(void **state)
+{
+    (void)state;
+    static const memfile fs[] = {
+        { "sh/main.frag", "void f();\n\n#include \"nope.glsl\"\n#include \"there.glsl\"\n" },
+        { "sh/there.glsl", "\n#include \"sub/gone.glsl\"\n#include \"../sh/nope.glsl\"\n" },
+        { "s/a.glsl", "float a;\n#include \"b.glsl\"\n" },
+        { "s/b.glsl", "float b;\n\n#include \"../s/a.glsl\"\n" },
+        { "ok.frag", "#include \"s/b.glsl\"\n" },
+        { "s/ok.glsl", "float ok;\n" },
+        { NULL, NULL },
+    };
+    shader_src s, looked = { 0 };
+    assert_int_not_equal(shader_expand_looked(&s, &looked, "sh/main.frag", NULL, mem_read, (void *)fs), 0);
+    assert_null(s.text);
+    assert_int_equal(looked.waiting_count, 4); /* the missing ones once each */
+    assert_true(shader_src_uses(&looked, "sh/main.frag"));
+    assert_true(shader_src_uses(&looked, "sh/there.glsl"));
+    assert_true(shader_src_uses(&looked, "sh/nope.glsl"));
+    assert_true(shader_src_uses(&looked, "sh/./sub//gone.glsl"));
+    assert_false(shader_src_uses(&looked, "sh/other.glsl"));
+    /* a cycle waits on every file of it; the list before is replaced */
+    assert_int_not_equal(shader_expand_looked(&s, &looked, "s/a.glsl", NULL, mem_read, (void *)fs), 0);
+    assert_int_equal(looked.waiting_count, 2);
+    assert_true(shader_src_uses(&looked, "s/b.glsl"));
+    assert_false(shader_src_uses(&looked, "sh/nope.glsl"));
+    /* an unreadable root waits on itself */
+    assert_int_not_equal(shader_expand_looked(&s, &looked, "sh/absent.frag", NULL, mem_read, (void *)fs), 0);
+    assert_int_equal(looked.waiting_count, 1);
+    assert_true(shader_src_uses(&looked, "sh/absent.frag"));
+    /* a good build lists the same as its files */
+    assert_int_equal(shader_expand_looked(&s, &looked, "s/ok.glsl", NULL, mem_read, (void *)fs), 0);
+    assert_int_equal(looked.waiting_count, 1);
+    assert_int_equal(s.waiting_count, 0);
+    shader_src_free(&s);
+    shader_src_free(&looked);
+    assert_null(looked.waiting);
+}
+
+/* files whose length is given: they may hold NUL bytes */
+static const char nul_root[] = "float a;\n#include \"z.glsl\"\nfloat\0 b;\n";
+static const char nul_inc[] = "float z;\n\n\0\0junk";
+static char *nul_read(void *user, const char *path, size_t *len)
+{
+    (void)user;
+    const char *t = !strcmp(path, "n.frag") ? nul_root : !strcmp(path, "z.glsl") ? nul_inc : NULL;
+    size_t n = t == nul_root ? sizeof nul_root - 1 : sizeof nul_inc - 1;
+    if (!t)
+        return NULL;
+    char *b = malloc(n + 1);
+    memcpy(b, t, n + 1);
+    *len = n;
+    return b;
+}
+
+static void test_nul_byte(void **state)
+{
+    (void)state;
+    shader_src s;
+    int errors = diag_error_count();
+    assert_int_not_equal(shader_expand(&s, "n.frag", NULL, nul_read, NULL), 0);
+    assert_null(s.text);
+    /* each file's first NUL, at its line and column */
+    assert_int_equal(g_cap.count, 2);
+    assert_int_equal(diag_error_count(), errors + 2);
+    assert_string_equal(g_cap.line[0], "n.frag:3:6: error: NUL byte (is this a binary file?)");
+    assert_string_equal(g_cap.line[1], "z.glsl:3:1: error: NUL byte (is this a binary file?)");
+}
+
 /* d0 includes d1 ... includes d<n> */
 static void chain_fs(memfile *fs, char (*names)[16], char (*texts)[64], int n)
 {
@@ -761,6 +831,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_line_rule_follows_version, setup, teardown),
         cmocka_unit_test_setup_teardown(test_missing_include, setup, teardown),
         cmocka_unit_test_setup_teardown(test_include_cycle, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_looked_for, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_nul_byte, setup, teardown),
         cmocka_unit_test_setup_teardown(test_depth_limit, setup, teardown),
         cmocka_unit_test_setup_teardown(test_malformed_include, setup, teardown),
         cmocka_unit_test_setup_teardown(test_log_mesa, setup, teardown),

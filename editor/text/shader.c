@@ -256,20 +256,40 @@ typedef struct expand_ctx {
     char version[64];            /* key of the #version in effect, "" if none */
     int version_file, version_line;
     int failed, stop;
+    char **missing;              /* includes looked for and not read (a reload waits on them) */
+    int missing_count, missing_cap;
 } expand_ctx;
+
+/* appends path to a list of strings; its index, or -1 when out of memory */
+static int list_add(char ***list, int *count, int *cap, char *path)
+{
+    if (*count == *cap) {
+        int c = *cap ? *cap * 2 : 8;
+        char **f = realloc(*list, (size_t)c * sizeof *f);
+        if (!f)
+            return -1;
+        *list = f;
+        *cap = c;
+    }
+    (*list)[*count] = path;
+    return (*count)++;
+}
 
 static int ctx_add_file(expand_ctx *x, char *path)
 {
-    if (x->file_count == x->file_cap) {
-        int cap = x->file_cap ? x->file_cap * 2 : 8;
-        char **f = realloc(x->files, (size_t)cap * sizeof *f);
-        if (!f)
-            return -1;
-        x->files = f;
-        x->file_cap = cap;
-    }
-    x->files[x->file_count] = path;
-    return x->file_count++;
+    return list_add(&x->files, &x->file_count, &x->file_cap, path);
+}
+
+/* remembers target as looked for but not read; takes it */
+static void ctx_add_missing(expand_ctx *x, char *target)
+{
+    for (int i = 0; i < x->missing_count; i++)
+        if (strcmp(x->missing[i], target) == 0) {
+            free(target);
+            return;
+        }
+    if (list_add(&x->missing, &x->missing_count, &x->missing_cap, target) < 0)
+        free(target);
 }
 
 static int ctx_find_file(const expand_ctx *x, const char *path)
@@ -334,7 +354,10 @@ static void expand_include(expand_ctx *x, int f, int no, const char *arg, const 
         diag_error(from, no, "#include \"%s\" nested too deeply (limit %d)", target, SHADER_INCLUDE_DEPTH_MAX);
         x->failed = 1;
         out_line(&x->body, "", 0, f, no);
-        free(target);
+        if (g < 0)
+            ctx_add_missing(x, target);
+        else
+            free(target);
         return;
     }
     size_t tlen = 0;
@@ -343,7 +366,10 @@ static void expand_include(expand_ctx *x, int f, int no, const char *arg, const 
         diag_error(from, no, "cannot open #include \"%.*s\" (no file %s)", (int)nlen, name, target);
         x->failed = 1;
         out_line(&x->body, "", 0, f, no);
-        free(target);
+        if (g < 0)
+            ctx_add_missing(x, target);
+        else
+            free(target);
         return;
     }
     if (tlen == 0)
@@ -361,6 +387,21 @@ static void expand_include(expand_ctx *x, int f, int no, const char *arg, const 
     emit_directive(&x->body, x->bias, f, no + 1);
 }
 
+/* A NUL ends the text for glShaderSource: the rest would be lost without a word. */
+static void check_nul(expand_ctx *x, const char *path, const char *text, size_t len)
+{
+    const char *z = memchr(text, '\0', len);
+    if (!z)
+        return;
+    int line = 1;
+    const char *bol = text;
+    for (const char *c = text; c < z; c++)
+        if (*c == '\n')
+            line++, bol = c + 1;
+    diag_report(DIAG_ERROR, path, line, (int)(z - bol) + 1, "NUL byte (is this a binary file?)");
+    x->failed = 1;
+}
+
 static void expand_file(expand_ctx *x, int f, const char *text, size_t len)
 {
     const char *path = x->files[f];
@@ -368,6 +409,7 @@ static void expand_file(expand_ctx *x, int f, const char *text, size_t len)
     const char *s;
     size_t n;
     int code, no = 0;
+    check_nul(x, path, text, len);
     x->stack[x->depth++] = f;
     emit_directive(&x->body, x->bias, f, 1);
     while (!x->stop && line_next(&it, &s, &n, &code)) {
@@ -413,15 +455,51 @@ static int find_version(const char *text, size_t len, char *key, size_t cap)
     return 0;
 }
 
+static void list_free(char **list, int count)
+{
+    for (int i = 0; i < count; i++)
+        free(list[i]);
+    free(list);
+}
+
 static void ctx_free(expand_ctx *x)
 {
-    for (int i = 0; i < x->file_count; i++)
-        free(x->files[i]);
-    free(x->files);
+    list_free(x->files, x->file_count);
+    list_free(x->missing, x->missing_count);
     out_free(&x->body);
 }
 
+/* looked->waiting := the files x read and those it missed (copies) */
+static void ctx_looked(const expand_ctx *x, shader_src *looked)
+{
+    list_free(looked->waiting, looked->waiting_count);
+    looked->waiting = NULL;
+    looked->waiting_count = 0;
+    int n = x->file_count + x->missing_count, cap = 0;
+    for (int i = 0; i < n; i++) {
+        const char *f = i < x->file_count ? x->files[i] : x->missing[i - x->file_count];
+        char *copy = malloc(strlen(f) + 1);
+        if (!copy || list_add(&looked->waiting, &looked->waiting_count, &cap, strcpy(copy, f)) < 0)
+            free(copy);
+    }
+}
+
+static int expand(shader_src *out, shader_src *looked, const char *path, const char *prelude, hl_read_fn read,
+                  void *user);
+
 int shader_expand(shader_src *out, const char *path, const char *prelude, hl_read_fn read, void *user)
+{
+    return expand(out, NULL, path, prelude, read, user);
+}
+
+int shader_expand_looked(shader_src *out, shader_src *looked, const char *path, const char *prelude,
+                         hl_read_fn read, void *user)
+{
+    return expand(out, looked, path, prelude, read, user);
+}
+
+static int expand(shader_src *out, shader_src *looked, const char *path, const char *prelude, hl_read_fn read,
+                  void *user)
 {
     memset(out, 0, sizeof *out);
     expand_ctx x = { .read = read, .user = user, .version_file = SHADER_FILE_GENERATED };
@@ -438,6 +516,8 @@ int shader_expand(shader_src *out, const char *path, const char *prelude, hl_rea
     char *text = read(user, root, &len);
     if (!text) {
         diag_error(path, 0, "cannot read shader");
+        if (looked)
+            ctx_looked(&x, looked);
         ctx_free(&x);
         return -1;
     }
@@ -480,6 +560,8 @@ int shader_expand(shader_src *out, const char *path, const char *prelude, hl_rea
     }
     if (head.oom && !x.failed)
         ctx_fatal(&x, root, 0, "out of memory");
+    if (looked)
+        ctx_looked(&x, looked);
     if (x.failed) {
         out_free(&head);
         ctx_free(&x);
@@ -494,6 +576,7 @@ int shader_expand(shader_src *out, const char *path, const char *prelude, hl_rea
     out->files = x.files;
     out->file_count = x.file_count;
     out->line_bias = x.bias;
+    list_free(x.missing, x.missing_count);
     out_free(&x.body);
     return 0;
 }
@@ -502,9 +585,8 @@ void shader_src_free(shader_src *s)
 {
     if (!s)
         return;
-    for (int i = 0; i < s->file_count; i++)
-        free(s->files[i]);
-    free(s->files);
+    list_free(s->files, s->file_count);
+    list_free(s->waiting, s->waiting_count);
     free(s->text);
     free(s->lines);
     memset(s, 0, sizeof *s);
@@ -518,6 +600,8 @@ int shader_src_uses(const shader_src *s, const char *path)
     int found = 0;
     for (int i = 0; p && i < s->file_count && !found; i++)
         found = strcmp(s->files[i], p) == 0;
+    for (int i = 0; p && i < s->waiting_count && !found; i++)
+        found = strcmp(s->waiting[i], p) == 0;
     free(p);
     return found;
 }

@@ -32,6 +32,11 @@ typedef struct shader_src {
     shader_loc *lines; /* lines[i]: where line i + 1 of text came from (directives: GENERATED) */
     int line_count;
     int line_bias;     /* 1 where "#line N" numbers its own line (desktop GLSL < 3.30) */
+    /* the reloader's, kept beside the last good sources: the files that a later build
+     * which failed looked for or read (missing ones too), since a fix may come in any
+     * of them (an include that appears, a cycle broken in the included file) */
+    char **waiting;
+    int waiting_count;
 } shader_src;
 
 /* Reads `path`, replaces each `#include "file"` line (relative to the including
@@ -40,12 +45,18 @@ typedef struct shader_src {
  * goes to line 1: the prelude's if it has one, otherwise the root file's; any other
  * #version line becomes blank (a warning if it differs). Includes inside block
  * comments are left alone; #if does not hide them; no #pragma once (use #ifndef
- * guards); a #line of the user's own defeats the mapping. Errors go through diag with the
+ * guards); a #line of the user's own defeats the mapping. A NUL byte is an error at its
+ * line (a compiler would take the text to end there). Errors go through diag with the
  * includer's file:line; then out is left zeroed and the result is non-zero. */
 int shader_expand(shader_src *out, const char *path, const char *prelude, hl_read_fn read, void *user);
+/* shader_expand, and whatever its result, every file it looked for or read (normalised,
+ * no duplicates, the missing ones too) is put in looked->waiting (any waiting list there
+ * before is freed; looked's other fields are left alone): what a failed build waits on. */
+int shader_expand_looked(shader_src *out, shader_src *looked, const char *path, const char *prelude,
+                         hl_read_fn read, void *user);
 void shader_src_free(shader_src *s);
 
-/* 1 if `path` (normalised the same way) is one of s->files: the reloader's test. */
+/* 1 if `path` (normalised the same way) is one of s->files or s->waiting: the reloader's test. */
 int shader_src_uses(const shader_src *s, const char *path);
 
 /* Maps a (source string, line) pair from a compiler log to the user's file and
