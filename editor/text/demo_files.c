@@ -141,7 +141,9 @@ int demo_uses_file(const demo *dm, const char *path)
 
 static int rebuild(demo *dm, program *p, const param_set *ps, const char *path, demo_reload *r)
 {
-    /* a program whose last build failed may have failed on this very file: retry it too */
+    /* the files of the last good build and those a failed build since looked for: an include
+     * that appears or a fix in the file that broke it retries the program; one never built
+     * may have failed on this very file, whatever it said, so any shader retries it */
     if (p->id && !program_uses_file(p, path))
         return 0;
     if (program_build(p, dm->read, dm->read_user)) {
@@ -271,7 +273,9 @@ int demo_file_changed(demo *dm, const char *path, demo_reload *out)
                 ours = 1;
             }
     } else if (ends_with(path, ".glsl") || ends_with(path, ".vert") || ends_with(path, ".frag") ||
-               ends_with(path, ".geom")) {
+               ends_with(path, ".geom") || demo_uses_file(dm, path)) {
+        /* a program waits on what its last build read or looked for, the failed builds' too
+         * (program_files.c), whatever the file's name ends in */
         for (int i = 0; i < dm->count; i++)
             for (int p = 0; p < dm->scenes[i].nprogs; p++)
                 rebuild(dm, &dm->scenes[i].progs[p], &dm->scenes[i].params, path, &r);

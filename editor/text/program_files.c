@@ -94,19 +94,41 @@ static char *info_log(GLuint obj, int is_program)
     return log;
 }
 
+/* After a failed build: each stage it expanded waits on the files it looked for, beside
+ * the last good sources (a stage never built gets sources holding only that list), so a
+ * reload retries the program when an include appears or the file that broke it changes. */
+static void keep_looked(program *p, shader_src *looked)
+{
+    for (int s = 0; s < STAGE_COUNT; s++) {
+        if (!looked[s].waiting_count)
+            continue;
+        if (!p->src[s] && !(p->src[s] = calloc(1, sizeof *p->src[s])))
+            continue;
+        shader_src *kept = p->src[s];
+        for (int i = 0; i < kept->waiting_count; i++)
+            free(kept->waiting[i]);
+        free(kept->waiting);
+        kept->waiting = looked[s].waiting;
+        kept->waiting_count = looked[s].waiting_count;
+        looked[s].waiting = NULL;
+        looked[s].waiting_count = 0;
+    }
+}
+
 int program_build(program *p, hl_read_fn read, void *user)
 {
     double t0 = clock_ms();
-    shader_src src[STAGE_COUNT];
+    shader_src src[STAGE_COUNT], looked[STAGE_COUNT];
     GLuint sh[STAGE_COUNT] = { 0 };
     GLuint prog = 0;
     int ok = 1;
     memset(src, 0, sizeof src);
+    memset(looked, 0, sizeof looked);
 
     for (int s = 0; s < STAGE_COUNT && ok; s++) {
         if (!p->path[s][0])
             continue;
-        if (shader_expand(&src[s], p->path[s], program_prelude[s], read, user)) {
+        if (shader_expand_looked(&src[s], &looked[s], p->path[s], program_prelude[s], read, user)) {
             ok = 0;
             break;
         }
@@ -115,7 +137,7 @@ int program_build(program *p, hl_read_fn read, void *user)
             char prelude[1024];
             snprintf(prelude, sizeof prelude, "%s%s", program_prelude[s], program_shadertoy_prelude);
             shader_src_free(&src[s]);
-            if (shader_expand(&src[s], p->path[s], prelude, read, user)) {
+            if (shader_expand_looked(&src[s], &looked[s], p->path[s], prelude, read, user)) {
                 ok = 0;
                 break;
             }
@@ -162,8 +184,10 @@ int program_build(program *p, hl_read_fn read, void *user)
         if (p->path[s][0] && !(kept[s] = malloc(sizeof *kept[s])))
             ok = 0;
     if (!ok) {
+        keep_looked(p, looked);
         for (int s = 0; s < STAGE_COUNT; s++) {
             shader_src_free(&src[s]);
+            shader_src_free(&looked[s]);
             free(kept[s]);
         }
         if (prog)
@@ -176,6 +200,7 @@ int program_build(program *p, hl_read_fn read, void *user)
     p->id = prog;
     program_drop_sources(p);
     for (int s = 0; s < STAGE_COUNT; s++) {
+        shader_src_free(&looked[s]);
         if (kept[s])
             *kept[s] = src[s];
         p->src[s] = kept[s];

@@ -1,0 +1,226 @@
+/* test_reload: hot reload of a shader whose last build failed, headless through EGL on a
+ * one-scene project of its own (a shader scene, no C): an include that appears, an include
+ * cycle or a compile error fixed in the included file alone, and a file that cannot be read
+ * (said with its reason, and reloaded once it can be read again). */
+#define _DEFAULT_SOURCE
+#include <fcntl.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cmocka.h>
+#include "live/live.h"
+#include "platform/offscreen.h"
+
+#define W 32
+#define H 18
+
+static offscreen *off;
+static char root[64];
+static live *lv;
+static uint8_t px[W * H * 4];
+static double now = 1000.0;
+
+static void path_of(char *out, size_t n, const char *rel) { snprintf(out, n, "%s/%s", root, rel); }
+
+static void put(const char *rel, const char *text)
+{
+    char path[160], tmp[180];
+    path_of(path, sizeof path, rel);
+    snprintf(tmp, sizeof tmp, "%s.tmp-edit", path); /* saved as editors do: renamed over */
+    FILE *f = fopen(tmp, "wb");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    assert_int_equal(rename(tmp, path), 0);
+}
+
+/* the scene's fragment: a flat colour, from `expr` (after the includes named in `head`) */
+static void put_frag(const char *head, const char *expr)
+{
+    char text[400];
+    snprintf(text, sizeof text, "%sout vec4 frag;\nvoid main()\n{\n    frag = vec4(%s, 1.0);\n}\n", head, expr);
+    put("shaders/plain.frag", text);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    off = offscreen_create(W, H, 0);
+    if (!off)
+        return -1;
+    snprintf(root, sizeof root, "/tmp/hl-reload-XXXXXX");
+    if (!mkdtemp(root))
+        return -1;
+    char dir[128];
+    path_of(dir, sizeof dir, "scenes");
+    mkdir(dir, 0755);
+    path_of(dir, sizeof dir, "shaders");
+    mkdir(dir, 0755);
+    put("project.ini", "[project]\nname = reload\nfade = 0\n\n[scenes]\nplain = 10\n");
+    put("scenes/plain.ini", "[params]\n");
+    put_frag("", "vec3(1.0, 0.0, 0.0)");
+    lv = live_open(root, W, H);
+    return lv ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    live_close(lv);
+    offscreen_destroy(off);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", root);
+    return system(cmd) ? -1 : 0;
+}
+
+static int centre_is(int r, int g, int b)
+{
+    offscreen_bind(off);
+    demo_frame(live_demo(lv), 5.0f);
+    offscreen_read(off, px);
+    const uint8_t *p = px + ((H / 2) * W + W / 2) * 4;
+    return abs(p[0] - r) <= 1 && abs(p[1] - g) <= 1 && abs(p[2] - b) <= 1;
+}
+
+/* one frame's reloads */
+static int update(void) { return live_update(lv, now += 16.0); }
+
+/* 1 if a message since `from` starts with root/rel and holds `what` */
+static int said(int from, const char *rel, const char *what)
+{
+    char want[200];
+    path_of(want, sizeof want, rel);
+    for (int i = from; i < live_message_count(lv); i++)
+        if (!strncmp(live_message(lv, i), want, strlen(want)) && strstr(live_message(lv, i), what))
+            return 1;
+    return 0;
+}
+
+static void include_that_appears(void **state)
+{
+    (void)state;
+    assert_true(centre_is(255, 0, 0));
+    int msgs = live_message_count(lv);
+    put_frag("#include \"late2.glsl\"\n", "COLOUR");
+    assert_int_equal(update(), 1);
+    assert_false(live_get_status(lv)->last_ok);
+    assert_true(said(msgs, "shaders/plain.frag:1:", "late2.glsl"));
+    assert_true(centre_is(255, 0, 0)); /* the last good program still draws */
+
+    /* the include appears: the program waiting on it is built */
+    put("shaders/late2.glsl", "#define COLOUR vec3(0.0, 1.0, 0.0)\n");
+    assert_int_equal(update(), 1);
+    assert_true(live_get_status(lv)->last_ok);
+    assert_true(centre_is(0, 255, 0));
+}
+
+static void cycle_fixed_in_the_included_file(void **state)
+{
+    (void)state;
+    put("shaders/cyc.glsl", "#include \"cyc2.glsl\"\n");
+    put("shaders/cyc2.glsl", "#include \"cyc.glsl\"\n");
+    update(); /* files no program reads yet */
+    int msgs = live_message_count(lv);
+    put_frag("#include \"cyc.glsl\"\n", "COLOUR");
+    assert_int_equal(update(), 1);
+    assert_false(live_get_status(lv)->last_ok);
+    assert_true(said(msgs, "shaders/cyc2.glsl:1:", "cycle"));
+    assert_true(centre_is(0, 255, 0));
+
+    /* only the file that closes the cycle changes */
+    put("shaders/cyc2.glsl", "#define COLOUR vec3(0.0, 0.0, 1.0)\n");
+    assert_int_equal(update(), 1);
+    assert_true(live_get_status(lv)->last_ok);
+    assert_true(centre_is(0, 0, 255));
+}
+
+static void compile_error_fixed_in_a_new_include(void **state)
+{
+    (void)state;
+    put("shaders/bad.glsl", "#define COLOUR vec3(1.0, 1.0, 0.0) + not_declared\n");
+    update();
+    put_frag("#include \"bad.glsl\"\n", "COLOUR");
+    assert_int_equal(update(), 1);
+    assert_false(live_get_status(lv)->last_ok);
+    assert_true(centre_is(0, 0, 255));
+    put("shaders/bad.glsl", "#define COLOUR vec3(1.0, 1.0, 0.0)\n");
+    assert_int_equal(update(), 1);
+    assert_true(live_get_status(lv)->last_ok);
+    assert_true(centre_is(255, 255, 0));
+}
+
+/* a dangling symbolic link renamed over the shader, then its target written and the link
+ * touched (IN_ATTRIB): the read that fails another way than chmod 000, which root reads through */
+static void unreadable_file_is_said_and_reloaded(void **state)
+{
+    (void)state;
+    char frag[160], tmp[180], target[160];
+    path_of(frag, sizeof frag, "shaders/plain.frag");
+    snprintf(target, sizeof target, "%s.target", root); /* outside the project: only the link's events count */
+    snprintf(tmp, sizeof tmp, "%s.tmp-link", frag);
+    put_frag("", "vec3(0.0, 1.0, 1.0)");
+    assert_int_equal(update(), 1);
+    assert_true(centre_is(0, 255, 255));
+
+    int msgs = live_message_count(lv);
+    assert_int_equal(symlink(target, tmp), 0);
+    assert_int_equal(rename(tmp, frag), 0);
+    assert_int_equal(update(), 0);
+    assert_true(said(msgs, "shaders/plain.frag: error: cannot read: ", "No such file or directory"));
+    assert_true(centre_is(0, 255, 255)); /* the last good version stays */
+
+    FILE *f = fopen(target, "wb");
+    assert_non_null(f);
+    fputs("out vec4 frag;\nvoid main()\n{\n    frag = vec4(1.0, 0.0, 1.0, 1.0);\n}\n", f);
+    fclose(f);
+    assert_int_equal(utimensat(AT_FDCWD, frag, NULL, AT_SYMLINK_NOFOLLOW), 0);
+    assert_int_equal(update(), 1);
+    assert_true(live_get_status(lv)->last_ok);
+    assert_true(centre_is(255, 0, 255));
+    /* the message went with the reload that worked */
+    assert_false(said(0, "shaders/plain.frag: error: cannot read", ""));
+    assert_int_equal(unlink(frag), 0);
+    put_frag("", "vec3(1.0, 0.0, 1.0)"); /* a file again */
+    assert_int_equal(update(), 1);
+    assert_true(centre_is(255, 0, 255));
+    unlink(target);
+
+    if (geteuid() == 0) {
+        print_message("chmod 000 skipped: running as root, whom permissions do not stop from reading\n");
+        return;
+    }
+    msgs = live_message_count(lv);
+    assert_int_equal(chmod(frag, 0), 0);
+    assert_int_equal(update(), 0);
+    assert_true(said(msgs, "shaders/plain.frag: error: cannot read: ", "Permission denied"));
+    assert_true(centre_is(255, 0, 255));
+    /* unreadable, written anew (as root could, or with a mode the writer keeps), then readable */
+    assert_int_equal(chmod(frag, 0200), 0);
+    f = fopen(frag, "wb");
+    assert_non_null(f);
+    fputs("out vec4 frag;\nvoid main()\n{\n    frag = vec4(0.5, 0.5, 0.5, 1.0);\n}\n", f);
+    fclose(f);
+    update();
+    assert_true(centre_is(255, 0, 255));
+    assert_int_equal(chmod(frag, 0644), 0);
+    assert_int_equal(update(), 1);
+    assert_true(live_get_status(lv)->last_ok);
+    assert_true(centre_is(128, 128, 128) || centre_is(127, 127, 127));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(include_that_appears),
+        cmocka_unit_test(cycle_fixed_in_the_included_file),
+        cmocka_unit_test(compile_error_fixed_in_a_new_include),
+        cmocka_unit_test(unreadable_file_is_said_and_reloaded),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
