@@ -1,7 +1,9 @@
 /* test_watch: every way editors save is seen (rename over, write in place, delete and
  * recreate), a burst is one report, an unchanged save none, an open file is not read
- * half written, and new subdirectories are watched. */
+ * half written, and new subdirectories are watched; a changed file that cannot be read
+ * is said with the reason, and reported once it can be read (a chmod or touch too). */
 #define _DEFAULT_SOURCE
+#include <fcntl.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -11,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cmocka.h>
+#include "diag.h"
 #include "platform/watch.h"
 
 static char dir[64];
@@ -23,6 +26,17 @@ static void on_change(void *user, const char *path)
     if (nseen < 16)
         snprintf(seen[nseen], sizeof seen[0], "%s", path);
     nseen++;
+}
+
+static char said[8][600];
+static int nsaid;
+
+static void on_diag(void *user, diag_level level, const char *line)
+{
+    (void)user, (void)level;
+    if (nsaid < 8)
+        snprintf(said[nsaid], sizeof said[0], "%s", line);
+    nsaid++;
 }
 
 static int poll_now(watch *w)
@@ -162,11 +176,84 @@ static void dir_only_and_current_dir(void **state)
     assert_int_equal(chdir(cwd), 0);
 }
 
+/* one message, "path: error: cannot read: why", from the last poll */
+static void said_unreadable(const char *path, const char *why)
+{
+    char want[600];
+    snprintf(want, sizeof want, "%s: error: cannot read: %s", path, why);
+    assert_int_equal(nsaid, 1);
+    assert_string_equal(said[0], want);
+}
+
+static void unreadable_is_said(void **state)
+{
+    (void)state;
+    char path[128], tmp[160], target[128];
+    snprintf(path, sizeof path, "%s/u.frag", dir);
+    snprintf(tmp, sizeof tmp, "%s/u.frag.tmp", dir);
+    snprintf(target, sizeof target, "%s.target", dir); /* outside the watched directory */
+    put(path, "same");
+    watch *w = watch_open();
+    assert_int_equal(watch_add_dir(w, dir), 0);
+    diag_set_sink(on_diag, NULL);
+
+    /* a dangling symbolic link renamed over it */
+    nsaid = 0;
+    assert_int_equal(symlink(target, tmp), 0);
+    assert_int_equal(rename(tmp, path), 0);
+    assert_int_equal(poll_now(w), 0);
+    said_unreadable(path, "No such file or directory");
+    /* its target appears with the content the file had: touching the link (IN_ATTRIB) reports
+     * it, since the last change was never read; once only */
+    put(target, "same");
+    nsaid = 0;
+    assert_int_equal(utimensat(AT_FDCWD, path, NULL, AT_SYMLINK_NOFOLLOW), 0);
+    assert_int_equal(poll_now(w), 1);
+    assert_string_equal(seen[0], path);
+    assert_int_equal(utimensat(AT_FDCWD, path, NULL, AT_SYMLINK_NOFOLLOW), 0);
+    assert_int_equal(poll_now(w), 0); /* a touch that changes nothing */
+    assert_int_equal(nsaid, 0);
+
+    /* a directory in its place, then the file again as it was */
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(mkdir(path, 0755), 0);
+    assert_int_equal(poll_now(w), 0);
+    said_unreadable(path, "Is a directory");
+    assert_int_equal(rmdir(path), 0);
+    nsaid = 0;
+    put(path, "same");
+    assert_int_equal(poll_now(w), 1);
+    assert_int_equal(nsaid, 0);
+
+    /* a plain delete says nothing: there is nothing to load */
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(poll_now(w), 0);
+    assert_int_equal(nsaid, 0);
+    put(path, "same");
+    assert_int_equal(poll_now(w), 0);
+
+    if (geteuid() == 0) {
+        print_message("chmod 000 skipped: running as root, whom permissions do not stop from reading\n");
+    } else {
+        assert_int_equal(chmod(path, 0), 0);
+        assert_int_equal(poll_now(w), 0);
+        said_unreadable(path, "Permission denied");
+        nsaid = 0;
+        assert_int_equal(chmod(path, 0644), 0);
+        assert_int_equal(poll_now(w), 1); /* unchanged, but unreadable before */
+        assert_int_equal(nsaid, 0);
+    }
+    diag_set_sink(NULL, NULL);
+    unlink(target);
+    watch_close(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_save_style),
         cmocka_unit_test(dir_only_and_current_dir),
+        cmocka_unit_test(unreadable_is_said),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -16,7 +16,11 @@ watch *watch_open(void);
 int watch_add_dir(watch *w, const char *dir);
 /* Drains every pending event without blocking and calls fn once for each distinct
  * path (dir + "/" + name) whose content changed (written and closed, renamed into
- * place, or deleted and recreated). Returns the number of paths reported. */
+ * place, or deleted and recreated). A changed path that is there but cannot be read
+ * (no permission, a dangling link, a directory in its place) is not reported: it is said
+ * through diag as "PATH: error: cannot read: REASON", and reported when it can be read
+ * again (a chmod is an event too), even with the content it had before. Returns the
+ * number of paths reported. */
 int watch_poll(watch *w, void (*fn)(void *user, const char *path), void *user);
 /* forget the remembered content of path (next event on it is reported even if equal) */
 void watch_forget(watch *w, const char *path);

@@ -1,7 +1,8 @@
 /* watch_inotify: the watcher on Linux. Directories are watched (not files), events
  * are drained without blocking, and a path is reported only when the bytes on disk
  * differ from the content last seen (FNV-1a 64), so a burst of saves is one report
- * and a save that changes nothing is none. */
+ * and a save that changes nothing is none. A changed file that cannot be read is said
+ * (with the reason), and reported once it can be read again, changed or not. */
 #define _DEFAULT_SOURCE
 #include <dirent.h>
 #include <errno.h>
@@ -18,8 +19,9 @@
 #include "watch.h"
 #include "text/path.h"
 
+/* IN_ATTRIB: a chmod can make an unreadable file readable without writing it */
 #define WATCH_MASK (IN_CLOSE_WRITE | IN_MOVED_TO | IN_MOVED_FROM | IN_CREATE | IN_DELETE | IN_DELETE_SELF | \
-                    IN_MOVE_SELF | IN_ONLYDIR)
+                    IN_MOVE_SELF | IN_ATTRIB | IN_ONLYDIR)
 #define WATCH_PATH_MAX 512
 
 typedef struct watch_dir {
@@ -32,6 +34,7 @@ typedef struct watch_file {
     char path[WATCH_PATH_MAX];
     uint64_t hash;
     size_t len;
+    int unreadable; /* its last change could not be read: the next readable content is news */
 } watch_file;
 
 struct watch {
@@ -106,6 +109,7 @@ static watch_file *remember(watch *w, const char *path, uint64_t hash, size_t le
     }
     f->hash = hash;
     f->len = len;
+    f->unreadable = 0;
     return f;
 }
 
@@ -235,6 +239,9 @@ static void drain(watch *w)
             char path[WATCH_PATH_MAX];
             path_join(path, sizeof path, d->path, ev->name);
             if (ev->mask & IN_ISDIR) {
+                /* a directory where a watched file was: that file cannot be read now (said) */
+                if ((ev->mask & (IN_CREATE | IN_MOVED_TO)) && find_file(w, path))
+                    add_pending(w, path);
                 if ((ev->mask & (IN_CREATE | IN_MOVED_TO)) && d->recursive && !is_scratch(ev->name)) {
                     int recursive = d->recursive; /* add_dir may move d */
                     add_dir(w, path, recursive, 1);
@@ -244,8 +251,9 @@ static void drain(watch *w)
             if (is_scratch(ev->name))
                 continue;
             /* IN_CREATE and IN_MODIFY are left out: the file may still be half written;
-             * a deletion keeps the remembered content, so recreating it unchanged is no change */
-            if (ev->mask & (IN_CLOSE_WRITE | IN_MOVED_TO))
+             * a deletion keeps the remembered content, so recreating it unchanged is no change;
+             * IN_ATTRIB costs a read and a hash, and reports only what differs or was unreadable */
+            if (ev->mask & (IN_CLOSE_WRITE | IN_MOVED_TO | IN_ATTRIB))
                 add_pending(w, path);
         }
     }
@@ -273,6 +281,35 @@ static void rescan(watch *w)
     }
 }
 
+/* Why path, named by an event, could not be read (read_errno: the read's errno, 0 if
+ * none), or NULL when it is gone (deleted, a scratch file renamed away): nothing to say. */
+static const char *why_unreadable(const char *path, int read_errno)
+{
+    struct stat st;
+    if (lstat(path, &st))
+        return NULL;
+    if (stat(path, &st))
+        return strerror(errno); /* a dangling symbolic link, a loop, a directory not searchable */
+    if (S_ISDIR(st.st_mode))
+        return strerror(EISDIR);
+    if (!S_ISREG(st.st_mode))
+        return "not a regular file";
+    return read_errno ? strerror(read_errno) : "read failed";
+}
+
+/* the content of a regular file; NULL for anything else (a FIFO would block the read) */
+static char *read_regular(const char *path, size_t *len, int *read_errno)
+{
+    struct stat st;
+    *read_errno = 0;
+    if (stat(path, &st) || !S_ISREG(st.st_mode))
+        return NULL;
+    errno = 0;
+    char *text = fsio_read(NULL, path, len);
+    *read_errno = text ? 0 : errno;
+    return text;
+}
+
 int watch_poll(watch *w, void (*fn)(void *user, const char *path), void *user)
 {
     drain(w);
@@ -282,13 +319,24 @@ int watch_poll(watch *w, void (*fn)(void *user, const char *path), void *user)
     for (int i = 0; i < w->npending; i++) {
         const char *path = w->pending[i];
         size_t len = 0;
-        char *text = fsio_read(NULL, path, &len);
-        if (!text)
-            continue; /* gone again (a scratch file, a delete): nothing to load */
+        int err;
+        char *text = read_regular(path, &len, &err);
+        watch_file *f = find_file(w, path);
+        if (!text) {
+            const char *why = why_unreadable(path, err);
+            if (!why)
+                continue; /* gone again (a scratch file, a delete): nothing to load */
+            /* the last good version stays loaded; once readable it is reported, even unchanged */
+            diag_error(path, 0, "cannot read: %s", why);
+            if (!f)
+                f = remember(w, path, 0, 0);
+            if (f)
+                f->unreadable = 1;
+            continue;
+        }
         uint64_t h = fnv1a(text, len);
         free(text);
-        watch_file *f = find_file(w, path);
-        if (f && f->hash == h && f->len == len)
+        if (f && !f->unreadable && f->hash == h && f->len == len)
             continue;
         remember(w, path, h, len);
         reported++;
