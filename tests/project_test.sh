@@ -98,6 +98,7 @@ printf '[project]\nname = toy\n[scenes]\ntoy = 4\nghost = 4\n' >"$q/project.ini"
 printf '[params]\n' >"$q/scenes/ghost.ini"
 expect "a scene with neither .c nor .frag names both" 1 "project.ini:5: error: no scene 'ghost': neither scenes/ghost.c nor shaders/ghost.frag" \
     "$hl" render --project "$q" --time 1 --size 64x36 --out "$tmp/x.png"
+expect "info names it too, and fails" 1 "project.ini:5: error: no scene 'ghost'" "$hl" info --project "$q"
 printf '[project]\nname = toy\n[scenes]\ntoy = 4\nagain = 4 nosuch\n' >"$q/project.ini"
 expect "a CODE that names no scene" 1 "project.ini:5: error: scene 'again': no code named 'nosuch'" \
     "$hl" render --project "$q" --time 1 --size 64x36 --out "$tmp/x.png"
