@@ -2,6 +2,7 @@
  * values change (and a new key line where one is added); every other byte, comments
  * and alignment included, is copied through. Saved atomically, with its content
  * hash kept to notice edits made on disk meanwhile. */
+#include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -304,10 +305,15 @@ int inifile_changed_on_disk(const char *path, const inifile_stamp *stamp)
     return changed;
 }
 
+/* the temp file's name: the file's own name, this, and the six letters or digits mkstemp puts
+ * in place of the X's (inifile_remove_stale recognises exactly this) */
+#define TMP_SUFFIX ".tmp-"
+#define TMP_RANDOM 6
+
 int inifile_write_atomic(const char *path, const char *text, size_t len)
 {
     char tmp[512];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp-XXXXXX", path) >= (int)sizeof tmp) {
+    if (snprintf(tmp, sizeof tmp, "%s" TMP_SUFFIX "XXXXXX", path) >= (int)sizeof tmp) {
         diag_report(DIAG_ERROR, path, 0, 0, "cannot write: the path is too long");
         return -1;
     }
@@ -341,4 +347,51 @@ int inifile_write_atomic(const char *path, const char *text, size_t len)
         return -1;
     }
     return 0;
+}
+
+/* NAME.ini.tmp-XXXXXX: the name as inifile_write_atomic makes it, NAME.ini's length in *base */
+static int is_temp_name(const char *name, size_t *base)
+{
+    const char *t = strstr(name, ".ini" TMP_SUFFIX);
+    if (!t || t == name)
+        return 0;
+    const char *r = t + strlen(".ini" TMP_SUFFIX);
+    if (strlen(r) != TMP_RANDOM)
+        return 0;
+    for (int i = 0; i < TMP_RANDOM; i++)
+        if (!((r[i] >= 'a' && r[i] <= 'z') || (r[i] >= 'A' && r[i] <= 'Z') || (r[i] >= '0' && r[i] <= '9')))
+            return 0; /* mkstemp's letters, whatever the locale */
+    *base = (size_t)(t - name) + strlen(".ini");
+    return 1;
+}
+
+int inifile_remove_stale(const char *dir)
+{
+    DIR *d = opendir(dir && dir[0] ? dir : ".");
+    if (!d)
+        return 0;
+    int removed = 0;
+    struct dirent *de;
+    while ((de = readdir(d))) {
+        size_t base = 0;
+        if (!is_temp_name(de->d_name, &base))
+            continue;
+        char path[768], ini[768];
+        snprintf(path, sizeof path, "%s%s%s", dir && dir[0] ? dir : "", dir && dir[0] ? "/" : "", de->d_name);
+        snprintf(ini, sizeof ini, "%.*s", (int)(strlen(path) - strlen(de->d_name) + base), path);
+        struct stat st, ist;
+        /* only a plain file of ours beside the .ini it was a save of: no link, no user's directory */
+        if (lstat(path, &st) || !S_ISREG(st.st_mode) || st.st_uid != geteuid() || stat(ini, &ist) ||
+            !S_ISREG(ist.st_mode))
+            continue;
+        if (unlink(path)) {
+            diag_report(DIAG_WARNING, path, 0, 0, "cannot remove this leftover of an interrupted save of %s: %s", ini,
+                        strerror(errno));
+            continue;
+        }
+        diag_report(DIAG_INFO, path, 0, 0, "removed: the leftover of a save of %s that was cut off", ini);
+        removed++;
+    }
+    closedir(d);
+    return removed;
 }

@@ -30,5 +30,10 @@ int inifile_write_atomic(const char *path, const char *text, size_t len);
 /* additions */
 /* the stamp of text as read (or written) */
 inifile_stamp inifile_stamp_text(const char *text, size_t len);
+/* removes from dir ("" = the current directory) the temp files a write that was cut off
+ * (kill -9, a crash) left there: plain files named exactly NAME.ini.tmp-XXXXXX, X a letter
+ * or digit, beside an existing NAME.ini; one line through diag for each. Only for a project
+ * just opened, where no write of ours can be running. Returns how many went. */
+int inifile_remove_stale(const char *dir);
 
 #endif

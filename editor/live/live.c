@@ -35,6 +35,7 @@ typedef struct live_scene {
     pending_edit *edits;
     int nedits, capedits;
     double last_edit_ms;
+    int failed;                /* the last write of the edits failed: they stay, retried with the next write */
 } live_scene;
 
 typedef struct live_msg {
@@ -128,12 +129,56 @@ static void free_scenes(live *lv)
  * an edit go on over the next frames, the window answering meanwhile */
 #define LIVE_SIM_STEPS 60
 
+static interp apply_value(param *p, int has_key, float key_time, const float v[3]);
+static void scene_changed(live *lv, int scene);
+
+/* edits a reopen could not write (a full disk) go on to the same parameter of the same
+ * .ini in the demo opened anew, applied to it and still pending */
+static void carry_edits(live *lv, demo *dm, live_scene *to, int n)
+{
+    for (int i = 0; i < lv->nscenes; i++) {
+        live_scene *from = &lv->scenes[i];
+        const scene_ctx *oc = demo_scene(lv->dm, i);
+        for (int j = 0; from->nedits && j < n; j++) {
+            scene_ctx *nc = demo_scene(dm, j);
+            if (strcmp(oc->ini_path, nc->ini_path))
+                continue;
+            for (int k = 0; k < from->nedits; k++) {
+                pending_edit e = from->edits[k];
+                const param *op = e.param < oc->params.count ? &oc->params.items[e.param] : NULL;
+                param *np = NULL;
+                for (int q = 0; op && q < nc->params.count && !np; q++)
+                    if (!strcmp(nc->params.items[q].name, op->name) && nc->params.items[q].type == op->type) {
+                        np = &nc->params.items[q];
+                        e.param = q;
+                    }
+                if (!np)
+                    continue; /* gone from the file: nothing to write it into any more */
+                if (to[j].nedits == to[j].capedits) {
+                    int cap = to[j].capedits ? to[j].capedits * 2 : 8;
+                    pending_edit *m = realloc(to[j].edits, sizeof *m * (size_t)cap);
+                    if (!m)
+                        continue;
+                    to[j].edits = m;
+                    to[j].capedits = cap;
+                }
+                to[j].edits[to[j].nedits++] = e;
+                to[j].failed = from->failed;
+                to[j].last_edit_ms = from->last_edit_ms;
+                apply_value(np, e.has_key, e.key_time, e.v);
+            }
+        }
+    }
+}
+
 static int attach_demo(live *lv, demo *dm)
 {
     int n = demo_scene_count(dm);
     live_scene *s = calloc((size_t)(n ? n : 1), sizeof *s);
     if (!s)
         return -1;
+    if (lv->dm)
+        carry_edits(lv, dm, s, n);
     free_scenes(lv);
     lv->dm = dm;
     lv->scenes = s;
@@ -141,6 +186,8 @@ static int attach_demo(live *lv, demo *dm)
     for (int i = 0; i < n; i++) {
         stamp_scene(lv, i);
         demo_scene(dm, i)->live_steps = LIVE_SIM_STEPS;
+        if (s[i].nedits)
+            scene_changed(lv, i);
     }
     undo_clear(&lv->undo); /* entries name scene and parameter indices of the old demo */
     return 0;
@@ -170,6 +217,11 @@ live *live_open(const char *root, int width, int height)
         live_close(lv);
         return NULL;
     }
+    /* a save cut off (kill -9) leaves its temp file: nothing of ours can be writing yet */
+    char scenes[300];
+    path_join(scenes, sizeof scenes, lv->root, "scenes");
+    inifile_remove_stale(lv->root);
+    inifile_remove_stale(scenes);
     lv->w = watch_open();
     if (lv->w) {
         char dir[300];
@@ -188,8 +240,10 @@ void live_close(live *lv)
 {
     if (!lv)
         return;
-    if (lv->dm)
+    if (lv->dm) {
         live_flush(lv);
+        live_drop_pending(lv);
+    }
     demo_close(lv->dm);
     watch_close(lv->w);
     free_scenes(lv);
@@ -282,6 +336,7 @@ static void schedule(live *lv, int scene, int index, int has_key, float key_time
         memcpy(e.v, p->value, sizeof e.v);
     }
     s->last_edit_ms = now_ms;
+    s->failed = 0; /* a new edit: the scene's edits are tried again after the quiet spell */
     for (int i = 0; i < s->nedits; i++) {
         pending_edit *o = &s->edits[i];
         if (o->param == index && o->has_key == has_key && (!has_key || o->key_time == key_time)) {
@@ -463,27 +518,74 @@ static void on_change(void *user, const char *path)
 
 /* ---- write-back ---- */
 
-static void write_back(live *lv, int scene, double now_ms)
+/* "bg_bright = 1.11" or "bg_bright at 2.5 s = 1 0.5 0.2" */
+static void describe_edit(live *lv, int scene, const pending_edit *e, char *out, size_t n)
+{
+    const param *p = param_at(lv, scene, e->param);
+    int k = p ? param_components(p->type) : 1;
+    int w = snprintf(out, n, "%s", p ? p->name : "?");
+    if (e->has_key && w >= 0 && (size_t)w < n)
+        w += snprintf(out + w, n - (size_t)w, " at %g s", (double)e->key_time);
+    for (int i = 0; i < k && w >= 0 && (size_t)w < n; i++)
+        w += snprintf(out + w, n - (size_t)w, "%s%g", i ? " " : " = ", (double)e->v[i]);
+}
+
+/* the scene's pending edits, "a = 1, b = 2", cut short with "..." when they do not fit */
+static void describe_edits(live *lv, int scene, char *out, size_t n)
+{
+    const live_scene *s = &lv->scenes[scene];
+    size_t used = 0;
+    out[0] = '\0';
+    for (int i = 0; i < s->nedits; i++) {
+        char one[PARAM_NAME_MAX + 96];
+        describe_edit(lv, scene, &s->edits[i], one, sizeof one);
+        if (used + strlen(one) + 8 >= n) {
+            snprintf(out + used, n - used, "%s...", used ? ", " : "");
+            return;
+        }
+        used += (size_t)snprintf(out + used, n - used, "%s%s", used ? ", " : "", one);
+    }
+}
+
+/* a write that failed: the edits stay pending (live_pending_writes), said once per failure */
+static void write_failed(live *lv, int scene)
+{
+    live_scene *s = &lv->scenes[scene];
+    char what[400];
+    describe_edits(lv, scene, what, sizeof what);
+    diag_report(DIAG_NOTE, demo_scene(lv->dm, scene)->ini_path, 0, 0,
+                "%d edit%s not saved yet (%s): tried again with the next write and on quit", s->nedits,
+                s->nedits == 1 ? "" : "s", what);
+    s->failed = 1;
+    lv->status.write_failed = 1;
+}
+
+/* 0 when the scene's edits are written (or there were none) */
+static int write_back(live *lv, int scene, double now_ms)
 {
     live_scene *s = &lv->scenes[scene];
     if (!s->nedits)
-        return;
+        return 0;
     scene_ctx *c = demo_scene(lv->dm, scene);
     size_t len = 0;
     char *text = fsio_read(NULL, c->ini_path, &len);
     if (!text) {
         diag_report(DIAG_ERROR, c->ini_path, 0, 0, "cannot read the file to write the edits back");
-        s->nedits = 0;
-        return;
+        write_failed(lv, scene);
+        return -1;
     }
     if (s->stamp.valid && (s->stamp.len != len || s->stamp.hash != inifile_hash(text, len))) {
         /* the user saved it meanwhile: take their version first, never write over it */
         free(text);
+        demo *before = lv->dm;
         reload_file(lv, c->ini_path, now_ms);
+        if (lv->dm != before)
+            return 0; /* opened anew (reopen flushed what it could; the scenes are new) */
         text = fsio_read(NULL, c->ini_path, &len);
         if (!text) {
-            s->nedits = 0;
-            return;
+            diag_report(DIAG_ERROR, c->ini_path, 0, 0, "cannot read the file to write the edits back");
+            write_failed(lv, scene);
+            return -1;
         }
     }
     for (int i = 0; i < s->nedits; i++) {
@@ -508,19 +610,54 @@ static void write_back(live *lv, int scene, double now_ms)
         text = next;
         len = n;
     }
-    s->nedits = 0;
-    if (inifile_write_atomic(c->ini_path, text, len) == 0) {
+    /* the edits stay until they are on disk: a full disk loses none of them */
+    int rc = inifile_write_atomic(c->ini_path, text, len);
+    if (rc == 0) {
+        s->nedits = 0;
+        s->failed = 0;
         s->stamp = inifile_stamp_text(text, len);
         if (lv->w)
             watch_set_content(lv->w, c->ini_path, text, len); /* our own save is no change */
+    } else {
+        write_failed(lv, scene);
     }
     free(text);
+    return rc;
 }
 
-void live_flush(live *lv)
+static void update_write_failed(live *lv)
+{
+    int failed = 0;
+    for (int i = 0; i < lv->nscenes; i++)
+        failed |= lv->scenes[i].failed && lv->scenes[i].nedits;
+    lv->status.write_failed = failed;
+}
+
+int live_flush(live *lv)
 {
     for (int i = 0; i < lv->nscenes; i++)
         write_back(lv, i, lv->status.last_at_ms);
+    update_write_failed(lv);
+    return live_pending_writes(lv);
+}
+
+int live_drop_pending(live *lv)
+{
+    int n = 0;
+    for (int i = 0; i < lv->nscenes; i++) {
+        live_scene *s = &lv->scenes[i];
+        if (!s->nedits)
+            continue;
+        char what[400];
+        describe_edits(lv, i, what, sizeof what);
+        diag_report(DIAG_ERROR, demo_scene(lv->dm, i)->ini_path, 0, 0, "%d edit%s lost, not written: %s", s->nedits,
+                    s->nedits == 1 ? "" : "s", what);
+        n += s->nedits;
+        s->nedits = 0;
+        s->failed = 0;
+    }
+    lv->status.write_failed = 0;
+    return n;
 }
 
 void live_set_file_hook(live *lv, live_file_fn fn, void *user)
@@ -567,9 +704,18 @@ int live_update(live *lv, double now_ms)
         if (lv->dm != before)
             break; /* opened anew: the rest of the paths were read by the new demo */
     }
+    /* edits quiet for the debounce time are written; a write that failed is tried again
+     * with the next one (not every frame: one message per try) */
+    int due = 0;
     for (int i = 0; i < lv->nscenes; i++)
-        if (lv->scenes[i].nedits && now_ms - lv->scenes[i].last_edit_ms >= LIVE_DEBOUNCE_MS)
+        due |= lv->scenes[i].nedits && !lv->scenes[i].failed && now_ms - lv->scenes[i].last_edit_ms >= LIVE_DEBOUNCE_MS;
+    for (int i = 0; due && i < lv->nscenes; i++) {
+        live_scene *s = &lv->scenes[i];
+        if (s->nedits && (s->failed || now_ms - s->last_edit_ms >= LIVE_DEBOUNCE_MS))
             write_back(lv, i, now_ms);
+    }
+    if (due)
+        update_write_failed(lv);
     return reloaded;
 }
 

@@ -40,8 +40,12 @@ int live_redo(live *lv, double now_ms);
 typedef int (*live_file_fn)(void *user, const char *path, double *ms);
 void live_set_file_hook(live *lv, live_file_fn fn, void *user);
 
-/* write pending edits now (on quit) */
-void live_flush(live *lv);
+/* write pending edits now (on quit); returns how many are still not written (a write
+ * failed: they stay pending, retried with the next write or flush) */
+int live_flush(live *lv);
+/* gives up the edits still pending: each file's are named through diag as lost (an error),
+ * then forgotten. Returns how many. live_close does this after its own flush. */
+int live_drop_pending(live *lv);
 
 /* what the status panel shows */
 typedef struct live_status {
@@ -50,6 +54,7 @@ typedef struct live_status {
     double last_ms;            /* how long the reload took */
     double last_at_ms;         /* when (the now_ms of that live_update) */
     int reloads, failures;
+    int write_failed;          /* a write-back failed and its edits are still pending */
 } live_status;
 const live_status *live_get_status(const live *lv);
 
@@ -61,7 +66,8 @@ const char *live_message(const live *lv, int i);
 diag_level live_message_level(const live *lv, int i);
 
 /* additions */
-/* edits applied but not yet written back (0 once live_flush or the debounce wrote them) */
+/* edits applied but not yet written back (0 once live_flush or the debounce wrote them;
+ * edits whose write failed stay counted until a later write succeeds) */
 int live_pending_writes(const live *lv);
 
 #endif

@@ -556,10 +556,22 @@ int edit_run(const edit_opts *o)
         }
         controls_free(e->ctl);
         e->ctl = NULL;
-        live_flush(e->lv);
         rc = 0;
         if (quit_signal)
             diag_info("hotloop: %s: quitting", quit_signal == SIGINT ? "interrupted" : "terminated");
+        /* edits not on disk yet (quiet time not over, or a write failed): one more try, and what
+         * that loses is named on stderr, the window being gone by then */
+        int unsaved = live_pending_writes(e->lv);
+        if (unsaved) {
+            /* a warning once a write failed; else the quiet spell was just not over */
+            int failed = live_get_status(e->lv)->write_failed;
+            diag_report(failed ? DIAG_WARNING : DIAG_INFO, NULL, 0, 0, "%squitting with %d unsaved edit%s: writing %s now",
+                        failed ? "" : "hotloop: ", unsaved, unsaved == 1 ? "" : "s", unsaved == 1 ? "it" : "them");
+            if (live_flush(e->lv) == 0)
+                diag_info("hotloop: the %d unsaved edit%s written", unsaved, unsaved == 1 ? " is" : "s are");
+            else if (live_drop_pending(e->lv) > 0)
+                rc = 1;
+        }
     }
     controls_free(e->ctl);
     audio_close(e->au);

@@ -487,6 +487,13 @@ void panels_status(panels *p, ui_rect r, int flags)
         } else {
             ui_text_disabled("no reload yet: save a file to see one");
         }
+        int unsaved = live_pending_writes(p->lv);
+        if (unsaved) {
+            /* dim while an edit waits for its quiet spell, red while its write failed */
+            char line[64];
+            snprintf(line, sizeof line, "%d unsaved edit%s", unsaved, unsaved == 1 ? "" : "s");
+            ui_text_colored(st->write_failed ? COL_ERROR : COL_DIM, line);
+        }
         if (p->note[0])
             ui_text_wrapped(p->note);
     }
