@@ -726,3 +726,10 @@ int live_pending_writes(const live *lv)
         n += lv->scenes[i].nedits;
     return n;
 }
+
+void live_forget_messages(live *lv, const char *path) { clear_messages(lv, path); }
+
+int live_watch_dir(live *lv, const char *dir)
+{
+    return lv->w ? watch_add_dir(lv->w, dir) : -1;
+}

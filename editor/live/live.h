@@ -39,6 +39,10 @@ int live_redo(live *lv, double now_ms);
  * through it are logged and shown in the status like the others. */
 typedef int (*live_file_fn)(void *user, const char *path, double *ms);
 void live_set_file_hook(live *lv, live_file_fn fn, void *user);
+/* the messages naming path go (a file the project no longer uses) */
+void live_forget_messages(live *lv, const char *path);
+/* watches one more directory (a song kept outside the project's usual folders); 0 or -1 */
+int live_watch_dir(live *lv, const char *dir);
 
 /* write pending edits now (on quit); returns how many are still not written (a write
  * failed: they stay pending, retried with the next write or flush) */

@@ -219,6 +219,15 @@ static int song_changed(void *user, const char *path, double *ms)
 
 /* a background render has finished: stop the sound (it reads the samples), swap, and
  * let the audio logic start it again where the playhead is */
+/* a song shorter than the demo: said, since the rest plays silent */
+static void song_length_check(editor *e)
+{
+    double song_s = soundtrack_seconds(&e->st), demo_s = demo_length(live_demo(e->lv));
+    if (e->st.samples && song_s + 0.01 < demo_s)
+        diag_warning(e->song_path, 0, "the song is %.1f s long and the demo %.1f s: its last %.1f s are silent",
+                     song_s, demo_s, demo_s - song_s);
+}
+
 static void new_song(editor *e)
 {
     if (!soundtrack_ready(&e->st))
@@ -227,8 +236,48 @@ static void new_song(editor *e)
         audio_stop(e->au);
         e->au_on = 0;
     }
-    if (soundtrack_swap(&e->st))
+    if (soundtrack_swap(&e->st)) {
         diag_info("hotloop: song %s rendered in %.0f ms, now playing", e->song_path, e->st.render_ms);
+        song_length_check(e);
+    }
+}
+
+/* project.ini's `song =` changed while editing: the editor follows it. The old song's messages
+ * go; the new one is parsed at once (its errors said, the old one playing on meanwhile) and
+ * rendered in the background, then new_song swaps it in; `song =` emptied: silence. */
+static void follow_song(editor *e)
+{
+    const project *pj = demo_project(live_demo(e->lv));
+    const char *root = e->o->project;
+    char path[512] = "";
+    if (pj->song[0])
+        snprintf(path, sizeof path, "%s%s%s", strcmp(root, ".") ? root : "", strcmp(root, ".") ? "/" : "", pj->song);
+    if (!strcmp(path, e->song_path))
+        return;
+    if (e->song_path[0])
+        live_forget_messages(e->lv, e->song_path);
+    snprintf(e->song_path, sizeof e->song_path, "%s", path);
+    if (!path[0]) {
+        if (e->au && e->au_on) {
+            audio_stop(e->au);
+            e->au_on = 0;
+        }
+        soundtrack_free(&e->st);
+        diag_info("hotloop: the project has no song now: silence");
+        return;
+    }
+    live_set_file_hook(e->lv, song_changed, e);
+    char dir[512];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = 0;
+    live_watch_dir(e->lv, slash ? dir : "."); /* its saves are seen wherever it is */
+    if (!e->au && !e->o->no_audio)
+        e->au = audio_open(NULL);
+    int errors = soundtrack_reload_async(&e->st, path);
+    diag_info("hotloop: the project's song is now %s%s", path,
+              errors ? ": it has errors, the old song plays until they are fixed" : ", rendering it");
 }
 
 static void open_song(editor *e, const char *root, const project *p)
@@ -240,9 +289,11 @@ static void open_song(editor *e, const char *root, const project *p)
     live_set_file_hook(e->lv, song_changed, e);
     if (soundtrack_load(&e->st, e->song_path))
         diag_info("hotloop: the song has errors: playing without music until it is fixed");
-    else
+    else {
         diag_info("hotloop: song %s, %.1f s, rendered in %.0f ms", e->song_path, soundtrack_seconds(&e->st),
                   e->st.render_ms);
+        song_length_check(e);
+    }
     if (!e->o->no_audio)
         e->au = audio_open(NULL);
 }
@@ -441,8 +492,10 @@ static void frame(editor *e, double now, double dt, int *first)
     panels *pn = &e->pn;
     timeline *tl = &e->tl;
     pn->now_ms = now;
-    if (live_update(e->lv, now) > 0)
+    if (live_update(e->lv, now) > 0) {
         pn->dirty = 1;
+        follow_song(e);
+    }
     if (controls_update_live(e->ctl, now) > 0)
         pn->dirty = 1;
     demo *dm = live_demo(e->lv);

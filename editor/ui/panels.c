@@ -65,13 +65,27 @@ ui_rect panels_fit(ui_rect r, int w, int h)
     return (ui_rect){ r.x + (r.w - fw) * 0.5f, r.y + (r.h - fh) * 0.5f, fw, fh };
 }
 
-void panels_bars_beats(char *buf, int size, double t, double bpm)
+void panels_bars_beats(char *buf, int size, double t, double bpm, int per_bar)
 {
     double beats = t * bpm / 60.0;
     long b = (long)(beats + 1e-6);   /* a key exactly on a beat counts as that beat */
     if (beats < 0)
         b = 0;
-    snprintf(buf, (size_t)size, "%ld:%ld", b / 4 + 1, b % 4 + 1);
+    if (per_bar < 1 || per_bar > 16)
+        per_bar = 4;
+    unsigned beat = (unsigned)(b % per_bar) % 16u + 1u;
+    snprintf(buf, (size_t)size, "%ld:%u", b / per_bar + 1, beat);
+}
+
+/* the ruler's tempo and bar: the song's while one plays (it is what is heard), else the project's */
+static double ruler_tempo(const panels *p, const project *pj, int *per_bar)
+{
+    if (p->song && soundtrack_seconds(p->song) > 0 && p->song->song.tempo) {
+        *per_bar = p->song->song.beats ? p->song->song.beats : 4;
+        return p->song->song.tempo;
+    }
+    *per_bar = 4;
+    return pj->tempo;
 }
 
 /* --- parameters */
@@ -270,9 +284,11 @@ static void transport(panels *p, const project *pj)
     float local = 0;
     int s = project_scene_at(pj, (float)tl->t, &local);
     char bars[32] = "";
-    if (pj->tempo > 0) {
+    int per_bar;
+    double tempo = ruler_tempo(p, pj, &per_bar);
+    if (tempo > 0) {
         char bb[24];
-        panels_bars_beats(bb, sizeof bb, tl->t, pj->tempo);
+        panels_bars_beats(bb, sizeof bb, tl->t, tempo, per_bar);
         snprintf(bars, sizeof bars, "  bar %s", bb);
     }
     char loop[64] = "";
@@ -336,7 +352,9 @@ void panels_timeline(panels *p, ui_rect r, int flags)
         p->scrubbing = 1;
     }
     float x1 = s.x + s.w, y1 = s.y + s.h, lh = ui_line_height();
-    float ruler_h = pj->tempo > 0 ? lh * 2 + 4 : lh + 4, keys_h = lh + 4;
+    int per_bar;
+    double tempo = ruler_tempo(p, pj, &per_bar);
+    float ruler_h = tempo > 0 ? lh * 2 + 4 : lh + 4, keys_h = lh + 4;
     float sc_y0 = s.y + ruler_h, sc_y1 = y1 - keys_h;
     ui_clip_push(s.x, s.y, x1, y1);
     ui_draw_rect(s.x, s.y, x1, y1, UI_RGBA(16, 16, 20, 255), 1);
@@ -388,8 +406,8 @@ void panels_timeline(panels *p, ui_rect r, int flags)
             snprintf(buf, sizeof buf, "%.2f", t);
         ui_draw_text(x + 3, s.y, COL_DIM, buf);
     }
-    if (pj->tempo > 0) {
-        double beat = 60.0 / pj->tempo, bar = beat * 4;
+    if (tempo > 0) {
+        double beat = 60.0 / tempo, bar = beat * per_bar;
         double bstep = bar;
         while (bstep * px_per_s < 40)
             bstep *= 2;

@@ -62,6 +62,6 @@ void panels_picture(panels *p, ui_rect r);
 void panels_end_frame(panels *p);
 
 /* "17:3" for a time in seconds at tempo bpm (4 beats a bar, both from 1) */
-void panels_bars_beats(char *buf, int size, double t, double bpm);
+void panels_bars_beats(char *buf, int size, double t, double bpm, int per_bar);
 
 #endif
