@@ -1,7 +1,8 @@
 /* test_params: the parameter/track model (engine/params.c) against the interpolation
  * formulas, and the parameter file parser (engine/params_ini.c): every type and option,
  * every error at its file and line (tests/data/errors.ini marks them), and bad input; and
- * the frozen data's float codes. */
+ * the frozen data's float codes; the bundled scenes read as before the loads were made
+ * near-linear (tests/data/parsed/), the limits per scene and per track, and big loads timed. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -9,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <cmocka.h>
 
 #include "params.h"
@@ -605,6 +607,204 @@ static void test_float_codes(void **state)
     }
 }
 
+/* ---- what the loads keep, and their limits ---- */
+
+/* a parse's results as text: every field of every parameter and key, floats exact (%a),
+ * then the messages, in order */
+static void dump_set(FILE *f, const param_set *s)
+{
+    for (int i = 0; i < s->count; i++) {
+        const param *p = &s->items[i];
+        fprintf(f, "param %s %s line %d track %d value %a %a %a range %a %a step %a has %d %d keys %d\n",
+                p->name, param_type_name(p->type), p->line, p->track_line, (double)p->value[0],
+                (double)p->value[1], (double)p->value[2], (double)p->min, (double)p->max, (double)p->step,
+                p->has_range, p->has_step, p->nkeys);
+        for (int k = 0; k < p->nkeys; k++) {
+            const track_key *q = &p->keys[k];
+            fprintf(f, "  key %a = %a %a %a mode %d line %d\n", (double)q->time, (double)q->value[0],
+                    (double)q->value[1], (double)q->value[2], (int)q->mode, q->line);
+        }
+    }
+}
+
+/* The bundled scenes and a fixture of keys out of order, duplicate and bad read as they did
+ * before the loads were made near-linear: tests/data/parsed/NAME.txt holds the messages, the
+ * error count and every field, as that parser gave them. */
+static void test_parsed_as_before(void **state)
+{
+    (void)state;
+    static const char *const files[][2] = {
+        { "scenes/intro.ini", DATA "parsed/intro.txt" },
+        { "scenes/displace.ini", DATA "parsed/displace.txt" },
+        { "scenes/physics.ini", DATA "parsed/physics.txt" },
+        { "scenes/spline.ini", DATA "parsed/spline.txt" },
+        { DATA "track_order.ini", DATA "parsed/track_order.txt" },
+    };
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+        size_t len;
+        nmsgs = 0;
+        char *text = read_data(files[f][0], &len);
+        param_set s;
+        int errors = params_parse_ini(&s, files[f][0], text, len);
+        char *got = NULL;
+        size_t got_len = 0;
+        FILE *out = open_memstream(&got, &got_len);
+        assert_non_null(out);
+        assert_true(nmsgs <= MAX_MSGS);
+        for (int i = 0; i < nmsgs; i++)
+            fprintf(out, "msg %s\n", msgs[i].text);
+        fprintf(out, "errors %d\n", errors);
+        dump_set(out, &s);
+        fclose(out);
+        const char *want = read_data(files[f][1], &len);
+        if (strcmp(got, want) != 0)
+            print_message("%s read as:\n%s\nand before as:\n%s\n", files[f][0], got, want);
+        assert_string_equal(got, want);
+        free(got);
+        params_free(&s);
+    }
+}
+
+/* a growing text buffer for generated files */
+typedef struct gen_text {
+    char *text;
+    size_t len, cap;
+    int lines;
+} gen_text;
+
+static void gen_line(gen_text *g, const char *fmt, ...) HL_PRINTF(2, 3);
+static void gen_line(gen_text *g, const char *fmt, ...)
+{
+    if (g->cap - g->len < 256) {
+        g->cap = g->cap ? g->cap * 2 : 1 << 16;
+        g->text = realloc(g->text, g->cap);
+        assert_non_null(g->text);
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    g->len += (size_t)vsnprintf(g->text + g->len, g->cap - g->len, fmt, ap);
+    va_end(ap);
+    g->text[g->len++] = '\n';
+    g->text[g->len] = '\0';
+    g->lines++;
+}
+
+static int count_msgs(diag_level level, const char *text)
+{
+    int c = 0;
+    for (int i = 0; i < nmsgs && i < MAX_MSGS; i++)
+        c += msgs[i].level == level && strstr(msgs[i].text, text) != NULL;
+    return c;
+}
+
+/* past PARAMS_INI_MAX_PARAMS and PARAMS_INI_MAX_KEYS: one error on the first line over, the
+ * parameters or keys from there left out, every other line read as ever */
+static void test_limits(void **state)
+{
+    (void)state;
+    gen_text g = { 0 };
+    gen_line(&g, "[params]");
+    int over = 0, dup = 0, bad = 0, nobody = 0, late_key = 0, over_key = 0, bad_key = 0;
+    for (int i = 0; i < PARAMS_INI_MAX_PARAMS + 3; i++) {
+        if (i == 10)
+            gen_line(&g, "broken = float");   /* a bad line does not count */
+        gen_line(&g, "p%d = %d range 0 10000", i, i);
+        if (i == PARAMS_INI_MAX_PARAMS)
+            over = g.lines;
+    }
+    gen_line(&g, "p0 = 1");                   /* a duplicate past the limit is still one */
+    dup = g.lines;
+    gen_line(&g, "q = vec3 1");               /* and a bad line still an error */
+    bad = g.lines;
+    gen_line(&g, "[track.p%d]", PARAMS_INI_MAX_PARAMS + 1); /* left out: not reported again */
+    gen_line(&g, "0 = 1");
+    gen_line(&g, "[track.nobody]");
+    nobody = g.lines;
+    gen_line(&g, "0 = 1");
+    gen_line(&g, "[track.p1]");
+    for (int i = 0; i < PARAMS_INI_MAX_KEYS - 1; i++)
+        gen_line(&g, "%d = 0.5", i);
+    gen_line(&g, "[track.p2]");
+    gen_line(&g, "1 = 2");
+    gen_line(&g, "[track.p1]");               /* the limit is the track's, its sections together */
+    gen_line(&g, "1e6 = 1");
+    late_key = g.lines;
+    gen_line(&g, "2e6 = 2");
+    over_key = g.lines;
+    gen_line(&g, "3e6 = 3");
+    gen_line(&g, "4e6 = x");
+    bad_key = g.lines;
+
+    param_set s;
+    int errors = params_parse_ini(&s, "limits.ini", g.text, g.len);
+    if (nmsgs > 10)
+        nmsgs = 10;
+    dump_msgs();
+    assert_int_equal(s.count, PARAMS_INI_MAX_PARAMS);
+    assert_int_equal(count_msgs(DIAG_ERROR, "parameters in the scene"), 1);
+    assert_true(has_msg(DIAG_ERROR, "limits.ini", over, "more than 4096 parameters in the scene: 'p4096'"));
+    assert_true(has_msg(DIAG_ERROR, "limits.ini", dup, "duplicate parameter 'p0'"));
+    assert_true(has_msg(DIAG_ERROR, "limits.ini", bad, "takes 3 values"));
+    assert_true(has_msg(DIAG_ERROR, "limits.ini", nobody, "not declared"));
+    assert_int_equal(count_msgs(DIAG_ERROR, "keys in [track.p1]"), 1);
+    assert_true(has_msg(DIAG_ERROR, "limits.ini", over_key, "more than 100000 keys in [track.p1]"));
+    assert_true(has_msg(DIAG_ERROR, "limits.ini", bad_key, "bad number 'x'"));
+    assert_int_equal(errors, 7); /* broken, the two limits, dup, bad, nobody and x */
+    const param *p1 = &s.items[params_find(&s, "p1")];
+    assert_int_equal(p1->nkeys, PARAMS_INI_MAX_KEYS);
+    assert_true(p1->keys[PARAMS_INI_MAX_KEYS - 1].time == 1e6f);
+    assert_int_equal(p1->keys[PARAMS_INI_MAX_KEYS - 1].line, late_key);
+    assert_int_equal(s.items[params_find(&s, "p2")].nkeys, 1);
+    params_free(&s);
+    free(g.text);
+}
+
+/* a generated file of 100k parameters and one of a 100k-key track, in time order and
+ * reversed: they load (the time is printed, for the record; docs/perf.md) */
+static void test_big_loads(void **state)
+{
+    (void)state;
+    gen_text g = { 0 };
+    gen_line(&g, "[params]");
+    for (int i = 0; i < 100000; i++)
+        gen_line(&g, "p%d = 0.%d", i, i % 10);
+    param_set s;
+    clock_t t0 = clock();
+    params_parse_ini(&s, "big.ini", g.text, g.len);
+    clock_t t1 = clock();
+    print_message("100000 parameters (%zu bytes): %.1f ms, %d kept\n", g.len,
+                  1e3 * (double)(t1 - t0) / CLOCKS_PER_SEC, s.count);
+    assert_int_equal(s.count, PARAMS_INI_MAX_PARAMS);
+    params_free(&s);
+
+    for (int reversed = 0; reversed < 2; reversed++) {
+        g.len = 0;
+        g.lines = 0;
+        gen_line(&g, "[params]");
+        gen_line(&g, "x = 0.5");
+        gen_line(&g, "[track.x]");
+        for (int i = 0; i < 100000; i++)
+            gen_line(&g, "%d.25 = 0.%d%s", reversed ? 99999 - i : i, i % 10, i % 3 ? "" : " smooth");
+        nmsgs = 0;
+        t0 = clock();
+        int errors = params_parse_ini(&s, "big.ini", g.text, g.len);
+        t1 = clock();
+        print_message("a track of 100000 keys%s (%zu bytes): %.1f ms\n", reversed ? ", reversed" : "", g.len,
+                      1e3 * (double)(t1 - t0) / CLOCKS_PER_SEC);
+        assert_int_equal(errors, 0);
+        assert_int_equal(nmsgs, reversed ? 99999 : 0); /* a warning for each key out of order */
+        assert_int_equal(s.count, 1);
+        const param *p = &s.items[0];
+        assert_int_equal(p->nkeys, 100000);
+        for (int i = 0; i < p->nkeys; i++) {
+            assert_true(p->keys[i].time == (float)i + 0.25f);
+            assert_int_equal(p->keys[i].line, reversed ? 100003 - i : i + 4);
+        }
+        params_free(&s);
+    }
+    free(g.text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -626,6 +826,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_mutations, setup, teardown),
         cmocka_unit_test(test_names),
         cmocka_unit_test(test_float_codes),
+        cmocka_unit_test_setup_teardown(test_parsed_as_before, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_limits, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_big_loads, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

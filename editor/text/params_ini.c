@@ -2,6 +2,7 @@
  * plumbing the project file shares: a line reader over memory that counts lines (the
  * Debian inih has no line numbers in its handler) and checks each line before inih sees it. */
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -381,18 +382,41 @@ typedef struct pending_track {
     int line;
     pending_key *keys;
     int nkeys;
+    int full; /* PARAMS_INI_MAX_KEYS reached (and reported) */
 } pending_track;
+
+/* What a name stands for in the file read so far. Found through a hash table, so that a
+ * line costs the same in the 4,000th parameter as in the first (a search per line made
+ * loads quadratic: a million parameters held the window for minutes). */
+typedef struct name_entry {
+    char name[PARAM_NAME_MAX];
+    int param;  /* index in out, or -1 */
+    int track;  /* index in tracks, or -1 */
+    int failed; /* declared with an error: its tracks are not reported again */
+} name_entry;
 
 typedef struct params_parser {
     params_ini_scan scan;
     param_set *out;
     pending_track *tracks;
     int ntracks;
-    pending_track *cur;              /* the [track.NAME] being read, NULL in [params] */
-    char (*failed)[PARAM_NAME_MAX];  /* declared with an error: their tracks are not reported again */
-    int nfailed;
+    pending_track *cur;  /* the [track.NAME] being read, NULL in [params] */
+    name_entry *names;
+    int nnames;
+    int *slots;          /* open addressing over names: index + 1, 0 for a free slot */
+    size_t nslots;       /* a power of two, at least twice nnames */
+    int params_full;     /* PARAMS_INI_MAX_PARAMS reached (and reported) */
     int oom;
 } params_parser;
+
+static void out_of_memory(params_parser *ps)
+{
+    if (!ps->oom) {
+        ps->oom = 1;
+        params_ini_error(&ps->scan, 0, "out of memory");
+        ps->scan.stop = 1;
+    }
+}
 
 static void *grow(void *items, int count, size_t size, params_parser *ps)
 {
@@ -400,29 +424,60 @@ static void *grow(void *items, int count, size_t size, params_parser *ps)
     if (count & (count - 1))
         return items;
     void *p = realloc(items, size * (size_t)(count ? count * 2 : 1));
-    if (!p && !ps->oom) {
-        ps->oom = 1;
-        params_ini_error(&ps->scan, 0, "out of memory");
-        ps->scan.stop = 1;
-    }
+    if (!p)
+        out_of_memory(ps);
     return p;
 }
 
-static void note_failed(params_parser *ps, const char *name)
+static size_t name_hash(const char *name)
 {
-    void *f = grow(ps->failed, ps->nfailed, sizeof *ps->failed, ps);
-    if (!f)
-        return;
-    ps->failed = f;
-    strcpy(ps->failed[ps->nfailed++], name);
+    uint32_t h = 2166136261u; /* FNV-1a */
+    for (; *name; name++)
+        h = (h ^ (unsigned char)*name) * 16777619u;
+    return h;
 }
 
-static int has_failed(const params_parser *ps, const char *name)
+static int *name_slot(int *slots, size_t nslots, const name_entry *names, const char *name)
 {
-    for (int i = 0; i < ps->nfailed; i++)
-        if (strcmp(ps->failed[i], name) == 0)
-            return 1;
-    return 0;
+    size_t i = name_hash(name) & (nslots - 1);
+    while (slots[i] && strcmp(names[slots[i] - 1].name, name) != 0)
+        i = (i + 1) & (nslots - 1);
+    return &slots[i];
+}
+
+/* index of name's entry in ps->names (made when add and new), or -1 */
+static int name_find(params_parser *ps, const char *name, int add)
+{
+    if (ps->nslots) {
+        int *slot = name_slot(ps->slots, ps->nslots, ps->names, name);
+        if (*slot || !add)
+            return *slot - 1;
+    } else if (!add) {
+        return -1;
+    }
+    if ((size_t)ps->nnames * 2 + 2 > ps->nslots) {
+        size_t n = ps->nslots ? ps->nslots * 2 : 64;
+        int *slots = calloc(n, sizeof *slots);
+        if (!slots) {
+            out_of_memory(ps);
+            return -1;
+        }
+        for (int i = 0; i < ps->nnames; i++)
+            *name_slot(slots, n, ps->names, ps->names[i].name) = i + 1;
+        free(ps->slots);
+        ps->slots = slots;
+        ps->nslots = n;
+    }
+    name_entry *names = grow(ps->names, ps->nnames, sizeof *names, ps);
+    if (!names)
+        return -1;
+    ps->names = names;
+    name_entry *e = &names[ps->nnames];
+    memset(e, 0, sizeof *e);
+    strcpy(e->name, name); /* a checked name: it fits */
+    e->param = e->track = -1;
+    *name_slot(ps->slots, ps->nslots, ps->names, name) = ++ps->nnames;
+    return ps->nnames - 1;
 }
 
 /* the name rules of a parameter, as a reason, or NULL if it is fine */
@@ -459,15 +514,18 @@ static int params_section(params_ini_scan *s, const char *name, int line)
             params_ini_error(s, line, "bad track name '%s': %s", params_shown(shown, sizeof shown, pname), why);
             return 0;
         }
-        for (int i = 0; i < ps->ntracks; i++)
-            if (strcmp(ps->tracks[i].name, pname) == 0) {
-                ps->cur = &ps->tracks[i]; /* a second section for the same track adds keys */
-                return 1;
-            }
+        int e = name_find(ps, pname, 1);
+        if (e < 0)
+            return 0;
+        if (ps->names[e].track >= 0) {
+            ps->cur = &ps->tracks[ps->names[e].track]; /* a second section for the same track adds keys */
+            return 1;
+        }
         pending_track *t = grow(ps->tracks, ps->ntracks, sizeof *t, ps);
         if (!t)
             return 0;
         ps->tracks = t;
+        ps->names[e].track = ps->ntracks;
         ps->cur = &t[ps->ntracks++];
         memset(ps->cur, 0, sizeof *ps->cur);
         strcpy(ps->cur->name, pname);
@@ -551,13 +609,16 @@ static void parse_param(params_parser *ps, const char *name, const char *value, 
         params_ini_error(s, line, "bad parameter name '%s': %s", params_shown(shown, sizeof shown, name), why);
         return;
     }
-    int dup = params_find(ps->out, name);
+    int e = name_find(ps, name, 1);
+    if (e < 0)
+        return;
+    int dup = ps->names[e].param;
     if (dup >= 0) {
         params_ini_error(s, line, "duplicate parameter '%s' (first declared on line %d)", name,
                          ps->out->items[dup].line);
         return;
     }
-    if (has_failed(ps, name)) {
+    if (ps->names[e].failed) {
         params_ini_error(s, line, "duplicate parameter '%s'", name);
         return;
     }
@@ -649,12 +710,20 @@ static void parse_param(params_parser *ps, const char *name, const char *value, 
         goto fail;
     }
 
+    if (ps->out->count >= PARAMS_INI_MAX_PARAMS) {
+        if (!ps->params_full)
+            params_ini_error(s, line, "more than %d parameters in the scene: '%s' and the ones after it are left out",
+                             PARAMS_INI_MAX_PARAMS, name);
+        ps->params_full = 1;
+        goto fail; /* their tracks are not reported as undeclared */
+    }
     param *p = params_add(ps->out, name, type);
     if (!p) {
         params_ini_error(s, line, "out of memory");
         s->stop = 1;
         return;
     }
+    ps->names[e].param = ps->out->count - 1;
     p->line = line;
     p->has_range = (unsigned char)has_range;
     p->has_step = (unsigned char)has_step;
@@ -673,7 +742,7 @@ static void parse_param(params_parser *ps, const char *name, const char *value, 
         p->value[k] = v[k];
     return;
 fail:
-    note_failed(ps, name);
+    ps->names[e].failed = 1;
 }
 
 static void parse_key(params_parser *ps, const char *name, const char *value, int line)
@@ -731,6 +800,13 @@ static void parse_key(params_parser *ps, const char *name, const char *value, in
         }
     }
     pending_track *t = ps->cur;
+    if (t->nkeys >= PARAMS_INI_MAX_KEYS) {
+        if (!t->full)
+            params_ini_error(s, line, "more than %d keys in [track.%s]: this key and the ones after it are left out",
+                             PARAMS_INI_MAX_KEYS, t->name);
+        t->full = 1;
+        return;
+    }
     pending_key *keys = grow(t->keys, t->nkeys, sizeof *keys, ps);
     if (!keys)
         return;
@@ -747,16 +823,67 @@ static void params_entry(params_ini_scan *s, const char *name, const char *value
         parse_param(ps, name, value, line);
 }
 
-/* attaches the tracks to their parameters, now that every declaration is known */
+/* a key that does not fit its parameter's type, reported when report (else only found) */
+static int bad_key(params_ini_scan *s, const param *p, const pending_key *k, int report)
+{
+    int want = param_components(p->type);
+    if (k->nvalues != want) {
+        if (report)
+            params_ini_error(s, k->line, "'%s' is a %s: its keys take %d value%s, not %d", p->name,
+                             param_type_name(p->type), want, want == 1 ? "" : "s", k->nvalues);
+    } else if (k->words && p->type != PARAM_BOOL) {
+        if (report)
+            params_ini_error(s, k->line, "bad number in a key of '%s' (a %s)", p->name, param_type_name(p->type));
+    } else if (p->type == PARAM_INT && !is_integral(k->value[0])) {
+        if (report)
+            params_ini_error(s, k->line, "%g is not a whole number ('%s' is an int)", (double)k->value[0], p->name);
+    } else if (p->type == PARAM_BOOL && k->value[0] != 0.0f && k->value[0] != 1.0f) {
+        if (report)
+            params_ini_error(s, k->line, "bad bool %g (expected 0/1, true/false or on/off)", (double)k->value[0]);
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+typedef struct key_ref {
+    float time;
+    int index; /* in the file's order */
+} key_ref;
+
+/* by time, and at the same time (0 and -0 too) in the file's order */
+static int key_ref_cmp(const void *a, const void *b)
+{
+    const key_ref *x = a, *y = b;
+    if (x->time != y->time)
+        return x->time < y->time ? -1 : 1;
+    return (x->index > y->index) - (x->index < y->index);
+}
+
+enum { KEY_BAD = -2, KEY_KEPT = -1 }; /* else the index of the kept key at the same time */
+
+/* Attaches the tracks to their parameters, now that every declaration is known. A track's
+ * keys are sorted once: of the good keys at one time the first in the file is kept, the
+ * others are duplicates of it; the messages then go out in the file's order. */
 static void resolve_tracks(params_parser *ps)
 {
     params_ini_scan *s = &ps->scan;
     char shown[48];
+    int most = 0;
+    for (int ti = 0; ti < ps->ntracks; ti++)
+        most = ps->tracks[ti].nkeys > most ? ps->tracks[ti].nkeys : most;
+    key_ref *order = malloc(sizeof *order * (size_t)(most ? most : 1));
+    int *first = malloc(sizeof *first * (size_t)(most ? most : 1));
+    if (!order || !first) {
+        out_of_memory(ps);
+        goto done;
+    }
     for (int ti = 0; ti < ps->ntracks && !ps->oom; ti++) {
         pending_track *t = &ps->tracks[ti];
-        int pi = params_find(ps->out, t->name);
+        int e = name_find(ps, t->name, 0);
+        int pi = e >= 0 ? ps->names[e].param : -1;
         if (pi < 0) {
-            if (!has_failed(ps, t->name))
+            if (e < 0 || !ps->names[e].failed)
                 params_ini_error(s, t->line, "track for '%s', which is not declared in [params]",
                                  params_shown(shown, sizeof shown, t->name));
             continue;
@@ -772,48 +899,65 @@ static void resolve_tracks(params_parser *ps)
                         widen(&p->min, &p->max, t->keys[i].value[c]);
             set_default_step(p);
         }
-        int prev = -1; /* the last key accepted, in file order */
+        int ngood = 0, nkept = 0;
+        for (int i = 0; i < t->nkeys; i++) {
+            first[i] = bad_key(s, p, &t->keys[i], 0) ? KEY_BAD : KEY_KEPT;
+            if (first[i] == KEY_KEPT)
+                order[ngood++] = (key_ref){ t->keys[i].time, i };
+        }
+        qsort(order, (size_t)ngood, sizeof *order, key_ref_cmp);
+        for (int j = 0, kept = -1; j < ngood; j++) {
+            if (j > 0 && order[j].time == order[j - 1].time) {
+                first[order[j].index] = kept;
+            } else {
+                kept = order[j].index;
+                nkept++;
+            }
+        }
+        int prev = -1; /* the last key kept, in file order */
         for (int i = 0; i < t->nkeys; i++) {
             pending_key *k = &t->keys[i];
-            if (k->nvalues != want) {
-                params_ini_error(s, k->line, "'%s' is a %s: its keys take %d value%s, not %d", p->name,
-                                 param_type_name(p->type), want, want == 1 ? "" : "s", k->nvalues);
+            if (first[i] == KEY_BAD) {
+                bad_key(s, p, k, 1);
                 continue;
             }
-            if (k->words && p->type != PARAM_BOOL) {
-                params_ini_error(s, k->line, "bad number in a key of '%s' (a %s)", p->name, param_type_name(p->type));
-                continue;
-            }
-            if (p->type == PARAM_INT && !is_integral(k->value[0])) {
-                params_ini_error(s, k->line, "%g is not a whole number ('%s' is an int)", (double)k->value[0],
-                                 p->name);
-                continue;
-            }
-            if (p->type == PARAM_BOOL && k->value[0] != 0.0f && k->value[0] != 1.0f) {
-                params_ini_error(s, k->line, "bad bool %g (expected 0/1, true/false or on/off)", (double)k->value[0]);
-                continue;
-            }
-            int dup = -1;
-            for (int j = 0; j < p->nkeys; j++)
-                if (p->keys[j].time == k->time)
-                    dup = j;
-            if (dup >= 0) {
+            if (first[i] >= 0) {
                 params_ini_error(s, k->line, "duplicate key time %g (first on line %d)", (double)k->time,
-                                 p->keys[dup].line);
+                                 t->keys[first[i]].line);
                 continue;
             }
             if (prev >= 0 && k->time < t->keys[prev].time)
                 params_ini_warn(s, k->line, "key at %g comes after the key at %g (line %d): keys are sorted by time",
                                 (double)k->time, (double)t->keys[prev].time, t->keys[prev].line);
             clamp_values(s, k->line, p, k->value, "key value");
-            if (param_add_key(p, k->time, k->value, k->mode, k->line) < 0) {
-                params_ini_error(s, k->line, "out of memory");
-                ps->oom = 1;
-                break;
-            }
             prev = i;
         }
+        if (nkept == 0)
+            continue;
+        track_key *keys = malloc(sizeof *keys * (size_t)nkept);
+        if (!keys) {
+            params_ini_error(s, t->line, "out of memory");
+            ps->oom = 1;
+            break;
+        }
+        for (int j = 0, n = 0; j < ngood; j++) {
+            const pending_key *k = &t->keys[order[j].index];
+            if (first[order[j].index] != KEY_KEPT)
+                continue;
+            track_key *q = &keys[n++];
+            memset(q, 0, sizeof *q);
+            q->time = k->time;
+            for (int c = 0; c < want; c++)
+                q->value[c] = k->value[c];
+            q->mode = k->mode;
+            q->line = k->line;
+        }
+        p->keys = keys;
+        p->nkeys = nkept;
     }
+done:
+    free(order);
+    free(first);
 }
 
 int params_parse_ini(param_set *out, const char *path, const char *text, size_t len)
@@ -830,6 +974,7 @@ int params_parse_ini(param_set *out, const char *path, const char *text, size_t 
     for (int i = 0; i < ps.ntracks; i++)
         free(ps.tracks[i].keys);
     free(ps.tracks);
-    free(ps.failed);
+    free(ps.names);
+    free(ps.slots);
     return ps.scan.errors;
 }

@@ -8,6 +8,12 @@
 #include "diag.h"
 #include "params.h"
 
+/* What a scene parameter file may hold (docs/formats.md): past either, the first line over
+ * is an error and the parameters or keys from there on are left out, the rest of the file
+ * read as ever. The release holds far fewer (255 of each, editor/export/freeze.c). */
+#define PARAMS_INI_MAX_PARAMS 4096   /* per scene */
+#define PARAMS_INI_MAX_KEYS 100000   /* per track, its sections together */
+
 /* Parses a scene parameter file held in memory (docs/formats.md). *out is overwritten
  * (not freed) with every good line, even when others are wrong; each problem goes to
  * diag naming path and line. Returns the number of errors (warnings do not count). */

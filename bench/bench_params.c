@@ -1,0 +1,66 @@
+/* bench_params: figures for docs/perf.md, printed, never asserted: a scene parameter file's
+ * load (editor/text/params_ini.c) against its size, with generated files of many parameters
+ * and of one long track, to show the load stays near-linear (docs/formats.md has the limits). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "diag.h"
+#include "params.h"
+#include "text/params_ini.h"
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static void quiet(void *user, diag_level level, const char *line) { (void)user, (void)level, (void)line; }
+
+/* "[params]" and n parameters, or one parameter and a track of n keys in time order */
+static char *make_ini(int n, int keys, size_t *len)
+{
+    size_t cap = 64 + (size_t)n * 40, at = 0;
+    char *t = malloc(cap);
+    if (!t)
+        return NULL;
+    at += (size_t)snprintf(t + at, cap - at, "[params]\n%s", keys ? "x = 0.5\n[track.x]\n" : "");
+    for (int i = 0; i < n; i++)
+        at += (size_t)(keys ? snprintf(t + at, cap - at, "%d.5 = 0.%d\n", i, i % 10)
+                            : snprintf(t + at, cap - at, "p%d = 0.%d range 0 1\n", i, i % 10));
+    *len = at;
+    return t;
+}
+
+static void run(const char *what, int n, int keys)
+{
+    size_t len;
+    char *t = make_ini(n, keys, &len);
+    if (!t)
+        return;
+    param_set s;
+    double t0 = now_ms();
+    int errors = params_parse_ini(&s, "bench.ini", t, len);
+    double t1 = now_ms();
+    int nkeys = s.count ? s.items[0].nkeys : 0;
+    printf("  %-7s %8d lines (%5.1f MB): %9.1f ms, %d parameters, %d keys, %d error%s\n", what, n,
+           (double)len / 1e6, t1 - t0, s.count, nkeys, errors, errors == 1 ? "" : "s");
+    params_free(&s);
+    free(t);
+}
+
+/*   bench_params [N]: files of up to N parameters (1,000,000 unless told) */
+int main(int argc, char **argv)
+{
+    int big = argc > 1 ? atoi(argv[1]) : 1000000; /* the parameters of the largest file */
+    diag_set_sink(quiet, NULL);
+    printf("bench_params: loading generated scene files (one core)\n");
+    static const int sizes[] = { 4096, 12500, 25000, 50000, 100000, 1000000 };
+    for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++)
+        if (sizes[i] <= big)
+            run("params", sizes[i], 0);
+    for (size_t i = 1; i < 5; i++)
+        run("track", sizes[i], 1);
+    return 0;
+}
