@@ -157,6 +157,57 @@ static void compile_error_fixed_in_a_new_include(void **state)
 
 /* a dangling symbolic link renamed over the shader, then its target written and the link
  * touched (IN_ATTRIB): the read that fails another way than chmod 000, which root reads through */
+/* waits (a few frames) for the watch to deliver a save */
+static void settle(void)
+{
+    for (int i = 0; i < 20; i++) {
+        update();
+        usleep(10000);
+    }
+}
+
+/* project.ini naming a scene with no code: the error, no "ok" before it, the old project kept
+ * and said; the next clean reload clears both. Made-up names past 20 are not said one by one */
+static void project_with_an_unknown_scene(void **state)
+{
+    (void)state;
+    centre_is(0, 0, 0);
+    const uint8_t *c = px + ((H / 2) * W + W / 2) * 4;
+    int r = c[0], g = c[1], b = c[2]; /* the picture before: whatever the test before left */
+    int from = live_message_count(lv);
+    put("project.ini", "[project]\nname = reload\nfade = 0\n\n[scenes]\nplain = 10\nghost = 4\n");
+    settle();
+    assert_true(said(from, "project.ini", "no scene 'ghost'"));
+    assert_true(said(from, "project.ini", "the project stays as it was"));
+    char ok_line[200];
+    path_of(ok_line, sizeof ok_line, "project.ini");
+    memmove(ok_line + 7, ok_line, strlen(ok_line) + 1);
+    memcpy(ok_line, "reload ", 7);
+    for (int i = from; i < live_message_count(lv); i++)
+        assert_null(strstr(live_message(lv, i), ok_line)); /* no "reload project.ini ok" before the error */
+    assert_true(centre_is(r, g, b)); /* the old project draws on */
+    put("project.ini", "[project]\nname = reload\nfade = 0\n\n[scenes]\nplain = 10\n");
+    settle();
+    assert_false(said(0, "project.ini", "the project stays as it was"));
+    assert_false(said(0, "project.ini", "no scene 'ghost'"));
+
+    /* 30 made-up scenes: 20 said, then one note */
+    char text[2048] = "[project]\nname = reload\n\n[scenes]\nplain = 10\n";
+    for (int i = 0; i < 30; i++)
+        snprintf(text + strlen(text), sizeof text - strlen(text), "ghost%d = 1\n", i);
+    from = live_message_count(lv);
+    put("project.ini", text);
+    settle();
+    int lines = 0;
+    for (int i = from; i < live_message_count(lv); i++)
+        lines += strstr(live_message(lv, i), ": no scene 'ghost") != NULL;
+    assert_int_equal(lines, 20);
+    assert_true(said(from, "project.ini", "more scenes with no code from here on: not said"));
+    put("project.ini", "[project]\nname = reload\nfade = 0\n\n[scenes]\nplain = 10\n");
+    settle();
+    assert_true(centre_is(r, g, b));
+}
+
 static void unreadable_file_is_said_and_reloaded(void **state)
 {
     (void)state;
@@ -221,6 +272,7 @@ int main(void)
         cmocka_unit_test(cycle_fixed_in_the_included_file),
         cmocka_unit_test(compile_error_fixed_in_a_new_include),
         cmocka_unit_test(unreadable_file_is_said_and_reloaded),
+        cmocka_unit_test(project_with_an_unknown_scene),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -433,20 +433,23 @@ static int scene_of_ini(live *lv, const char *path)
     return -1;
 }
 
-static void reopen(live *lv)
+/* the scene list changed: the project opened anew; 0, or -1 with the old one kept (said, naming
+ * project.ini, so that its next clean reload clears the note) */
+static int reopen(live *lv, const char *path)
 {
     live_flush(lv);
     demo *dm = open_demo(lv);
     if (!dm) {
-        diag_report(DIAG_NOTE, NULL, 0, 0, "the project stays as it was");
-        return;
+        diag_report(DIAG_NOTE, path, 0, 0, "the project stays as it was");
+        return -1;
     }
     demo *old = lv->dm;
     if (attach_demo(lv, dm)) {
         demo_close(dm);
-        return;
+        return -1;
     }
     demo_close(old);
+    return 0;
 }
 
 /* one file: reloaded into the demo, logged; 1 if it belongs to the project */
@@ -483,6 +486,9 @@ static int reload_file(live *lv, const char *path, double now_ms)
     }
     free(text);
     int ok = r.programs_failed + r.params_failed + r.project_failed == 0;
+    /* a new scene list opens the project anew first: "ok" only when that worked too */
+    if (ok && r.reopen && reopen(lv, path))
+        ok = 0;
     if (ok) {
         clear_messages(lv, path);
         diag_info("reload %s ok %.1f ms", path, r.ms); /* tagged: the next reload's line replaces it */
@@ -497,8 +503,6 @@ static int reload_file(live *lv, const char *path, double now_ms)
     lv->status.last_ms = r.ms;
     lv->status.last_at_ms = now_ms;
     lv->status.reloads++;
-    if (r.reopen)
-        reopen(lv);
     return 1;
 }
 

@@ -20,7 +20,10 @@ static char *read_text(demo *dm, const char *path, size_t *len)
     return text;
 }
 
-static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
+/* scenes with no code said by name; past it, one note (a project file of 10,000 made-up names) */
+enum { MISSING_SAID = 20 };
+
+static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps, int *missing_said)
 {
     c->name = ps->name;
     c->code = ps->code;
@@ -54,6 +57,11 @@ static int open_scene(demo *dm, scene_ctx *c, const project_scene *ps)
     if (!c->def) {
         char project_path[256];
         path_join(project_path, sizeof project_path, dm->root, "project.ini");
+        if (++*missing_said > MISSING_SAID) {
+            if (*missing_said == MISSING_SAID + 1)
+                diag_report(DIAG_NOTE, project_path, ps->line, 0, "more scenes with no code from here on: not said");
+            return -1;
+        }
         if (strcmp(ps->code, ps->name))
             diag_error(project_path, ps->line, "scene '%s': no code named '%s': neither scenes/%s.c nor "
                        "shaders/%s.frag is there", ps->name, ps->code, ps->code, ps->code);
@@ -113,8 +121,9 @@ demo *demo_open(const demo_desc *d)
         goto fail;
     dm->count = dm->proj.count;
     /* open every scene even after a failure, so one run reports every problem */
+    int missing_said = 0;
     for (int i = 0; i < dm->count; i++)
-        failed |= open_scene(dm, &dm->scenes[i], &dm->proj.scenes[i]) != 0;
+        failed |= open_scene(dm, &dm->scenes[i], &dm->proj.scenes[i], &missing_said) != 0;
     if (failed)
         goto fail;
     return dm;
