@@ -583,21 +583,19 @@ static int cmd_info(opts *o)
     int errors = project_parse(&p, path, text, len);
     free(text);
     /* what draws each scene is there: its C or its fragment (info builds nothing, it only looks) */
-    for (int i = 0; i < p.count && errors < 20; i++) {
-        if (errors && i == 0)
-            break; /* the project file's own errors first */
+    int missing = 0;
+    for (int i = 0; i < p.count && !errors && missing < 20; i++) {
         char c[4096 + 64], frag[4096 + 64];
         snprintf(c, sizeof c, "%s/scenes/%s.c", o->project, p.scenes[i].code);
         snprintf(frag, sizeof frag, "%s/shaders/%s.frag", o->project, p.scenes[i].code);
         if (access(c, F_OK) && access(frag, F_OK)) {
             diag_error(path, p.scenes[i].line, "no scene '%s': neither scenes/%s.c nor shaders/%s.frag is there",
                        p.scenes[i].name, p.scenes[i].code, p.scenes[i].code);
-            if (++errors == 20 && i + 1 < p.count) {
+            if (++missing == 20 && i + 1 < p.count)
                 diag_report(DIAG_NOTE, path, 0, 0, "and maybe more: the first 20 are said");
-                break;
-            }
         }
     }
+    errors += missing;
     if (!errors) {
         for (int i = 0; i < p.count; i++)
             printf("scene %s %g %g\n", p.scenes[i].name, p.scenes[i].start, p.scenes[i].start + p.scenes[i].length);

@@ -46,6 +46,7 @@ typedef struct live_msg {
 
 struct live {
     double now_ms;             /* of the live_update running */
+    cscene_lib *cs;            /* the project's C scenes (cscene_for: one per project directory) */
     demo *dm;
     watch *w;
     live_file_fn file_hook;
@@ -208,6 +209,7 @@ live *live_open(const char *root, int width, int height)
     size_t n = strlen(lv->root);
     while (n > 1 && lv->root[n - 1] == '/')
         lv->root[--n] = '\0'; /* the demo and the watch must spell paths alike */
+    lv->cs = cscene_for(lv->root);
     lv->width = width;
     lv->height = height;
     diag_set_sink(sink, lv);
@@ -459,7 +461,7 @@ static int reload_file(live *lv, const char *path, double now_ms)
     size_t len = 0;
     char *text = scene >= 0 ? fsio_read(NULL, path, &len) : NULL;
     lv->tag = path;
-    if (cscene_file_changed(cscene_for(lv->root), path)) {
+    if (cscene_file_changed(lv->cs, path)) {
         /* a C scene's source: built in the background, swapped in when it is done (live_update) */
         lv->tag = NULL;
         free(text);
@@ -698,7 +700,7 @@ int live_update(live *lv, double now_ms)
 {
     int reloaded = 0;
     lv->now_ms = now_ms;
-    reloaded += cscene_poll(cscene_for(lv->root), on_code, lv);
+    reloaded += cscene_poll(lv->cs, on_code, lv);
     lv->nchanged = 0;
     if (lv->w)
         watch_poll(lv->w, on_change, lv);

@@ -317,6 +317,18 @@ static void emit_directive(out_text *o, int bias, int string, int line)
 
 static void expand_file(expand_ctx *x, int f, const char *text, size_t len);
 
+/* an #include that did not expand: the build fails, its line stays (blank) in the text, and a
+ * file never read is one the build waits on (g < 0: not among the files yet) */
+static void include_failed(expand_ctx *x, int f, int no, int g, char *target)
+{
+    x->failed = 1;
+    out_line(&x->body, "", 0, f, no);
+    if (g < 0)
+        ctx_add_missing(x, target);
+    else
+        free(target);
+}
+
 static void expand_include(expand_ctx *x, int f, int no, const char *arg, const char *end)
 {
     const char *from = x->files[f];
@@ -352,24 +364,14 @@ static void expand_include(expand_ctx *x, int f, int no, const char *arg, const 
     }
     if (x->depth > SHADER_INCLUDE_DEPTH_MAX) {
         diag_error(from, no, "#include \"%s\" nested too deeply (limit %d)", target, SHADER_INCLUDE_DEPTH_MAX);
-        x->failed = 1;
-        out_line(&x->body, "", 0, f, no);
-        if (g < 0)
-            ctx_add_missing(x, target);
-        else
-            free(target);
+        include_failed(x, f, no, g, target);
         return;
     }
     size_t tlen = 0;
     char *t = x->read(x->user, target, &tlen);
     if (!t) {
         diag_error(from, no, "cannot open #include \"%.*s\" (no file %s)", (int)nlen, name, target);
-        x->failed = 1;
-        out_line(&x->body, "", 0, f, no);
-        if (g < 0)
-            ctx_add_missing(x, target);
-        else
-            free(target);
+        include_failed(x, f, no, g, target);
         return;
     }
     if (tlen == 0)

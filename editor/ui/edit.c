@@ -22,6 +22,7 @@
 #include "live/timeline.h"
 #include "ui.h"
 #include "platform/window.h"
+#include "text/path.h"
 
 /* above this a full-resolution frame cannot follow the mouse: scrub at half size */
 #define EDIT_SCRUB_MS 40.0
@@ -219,6 +220,15 @@ static int song_changed(void *user, const char *path, double *ms)
 
 /* a background render has finished: stop the sound (it reads the samples), swap, and
  * let the audio logic start it again where the playhead is */
+/* where the project's song is, as the watch names it ("" for none) */
+static void song_path_of(const editor *e, const project *p, char *out, size_t n)
+{
+    if (p->song[0])
+        path_join(out, n, strcmp(e->o->project, ".") ? e->o->project : "", p->song);
+    else if (n)
+        out[0] = 0;
+}
+
 /* a song shorter than the demo: said, since the rest plays silent */
 static void song_length_check(editor *e)
 {
@@ -247,11 +257,8 @@ static void new_song(editor *e)
  * rendered in the background, then new_song swaps it in; `song =` emptied: silence. */
 static void follow_song(editor *e)
 {
-    const project *pj = demo_project(live_demo(e->lv));
-    const char *root = e->o->project;
-    char path[512] = "";
-    if (pj->song[0])
-        snprintf(path, sizeof path, "%s%s%s", strcmp(root, ".") ? root : "", strcmp(root, ".") ? "/" : "", pj->song);
+    char path[512];
+    song_path_of(e, demo_project(live_demo(e->lv)), path, sizeof path);
     if (!strcmp(path, e->song_path))
         return;
     if (e->song_path[0])
@@ -280,12 +287,11 @@ static void follow_song(editor *e)
               errors ? ": it has errors, the old song plays until they are fixed" : ", rendering it");
 }
 
-static void open_song(editor *e, const char *root, const project *p)
+static void open_song(editor *e, const project *p)
 {
     if (!p->song[0])
         return;
-    snprintf(e->song_path, sizeof e->song_path, "%s%s%s", strcmp(root, ".") ? root : "", strcmp(root, ".") ? "/" : "",
-             p->song);
+    song_path_of(e, p, e->song_path, sizeof e->song_path);
     live_set_file_hook(e->lv, song_changed, e);
     if (soundtrack_load(&e->st, e->song_path))
         diag_info("hotloop: the song has errors: playing without music until it is fixed");
@@ -416,7 +422,7 @@ static int start(editor *e, const edit_opts *o)
     e->tl.playing = !o->paused;
     panels_init(&e->pn, e->lv, &e->tl);
     e->pn.root = o->project;
-    open_song(e, o->project, demo_project(dm));
+    open_song(e, demo_project(dm));
     e->pn.song = &e->st;
     e->ctl = controls_open_live(e->lv, &e->tl, o->project, o->controls);
     e->pn.ctl = e->ctl;
